@@ -1,0 +1,5 @@
+import sys
+
+from ikgen.cli import main
+
+sys.exit(main())

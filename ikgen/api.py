@@ -1,0 +1,192 @@
+"""The library calls behind the CLI: read, build, check and load robots."""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+from dataclasses import dataclass
+
+from ikgen.errors import DescriptionError, IkgenError, StaleGeneratedError
+
+ROBOT_SUFFIXES = (".yaml", ".yml", ".urdf")
+
+
+def read_spec(path, base=None, tip=None):
+    """Parse a robot file (YAML: FK-expression or DH form, or a URDF reference; URDF) -> RobotSpec."""
+    path = os.fspath(path)
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix in (".urdf", ".xml"):
+        from ikgen.description.urdf import load_urdf
+
+        return load_urdf(path, base=base, tip=tip)
+    if suffix not in (".yaml", ".yml"):
+        raise DescriptionError(path, "", f"unknown robot file type '{suffix or '(none)'}'; "
+                               "expected .yaml, .yml or .urdf")
+    if base is not None or tip is not None:
+        raise DescriptionError(path, "", "--base/--tip apply to URDF files; a YAML file names them itself")
+    from ikgen.description.yamlfile import load_yaml_robot
+
+    try:
+        from ikgen.description.urdf import yaml_urdf_reference as urdf_loader
+    except ImportError:  # pragma: no cover - URDF support is part of ikgen
+        urdf_loader = None
+    return load_yaml_robot(path, urdf_loader=urdf_loader)
+
+
+def _source_label(path, out_dir):
+    """The robot file's path relative to the project (the parent of the output folder)."""
+    project = os.path.dirname(os.path.abspath(out_dir))
+    rel = os.path.relpath(os.path.abspath(path), project)
+    return rel.replace(os.sep, "/") if not rel.startswith("..") else os.path.basename(path)
+
+
+def render(path, out_dir="generated", base=None, tip=None):
+    """(spec, text of the generated module) for a robot file; nothing is written."""
+    from ikgen.codegen.render import render_module
+    from ikgen.symbolic.model import build_model
+
+    spec = read_spec(path, base=base, tip=tip)
+    model = build_model(spec)
+    return spec, render_module(spec, model, _source_label(path, out_dir))
+
+
+@dataclass
+class BuildResult:
+    source: str
+    output: str
+    changed: bool
+
+
+def build(paths, out_dir="generated", base=None, tip=None, progress=None):
+    """Generate ``out_dir/<name>.py`` for each robot file. All files are parsed and rendered
+    before anything is written, so a bad file leaves every generated file as it was."""
+    from ikgen.codegen.write import write_if_changed
+
+    if isinstance(paths, (str, os.PathLike)):
+        paths = [paths]
+    rendered, names = [], {}
+    for i, path in enumerate(paths):
+        if progress:
+            progress(i, len(paths), os.fspath(path))
+        spec, text = render(path, out_dir, base=base, tip=tip)
+        if spec.name in names:
+            raise DescriptionError(os.fspath(path), "name", f"'{spec.name}' is also the name of {names[spec.name]}; "
+                                   "generated modules are named after the robot, so names must differ")
+        names[spec.name] = os.fspath(path)
+        rendered.append((os.fspath(path), os.path.join(out_dir, f"{spec.name}.py"), text))
+    return [BuildResult(src, out, write_if_changed(out, text)) for src, out, text in rendered]
+
+
+def robot_files(folder="robots"):
+    if not os.path.isdir(folder):
+        raise IkgenError(f"{folder}: no such folder; name the robot files to check")
+    return sorted(os.path.join(folder, f) for f in os.listdir(folder) if f.lower().endswith(ROBOT_SUFFIXES))
+
+
+def check(paths=None, out_dir="generated", rebuild=False, robots_dir="robots"):
+    """Problems (one line each) where ``out_dir`` does not match the robot files; [] when in sync.
+
+    Fast by default (no sympy): compares each file's header hashes with the robot file's spec,
+    this ikgen's generator and runtime, and its own body. ``rebuild=True`` regenerates in
+    memory and compares bytes."""
+    from ikgen.codegen.render import body_sha256, generator_sha256, parse_header, split_body
+    from ikgen.runtime import RUNTIME_SHA256
+
+    all_robots = paths is None
+    paths = robot_files(robots_dir) if all_robots else [os.fspath(p) for p in paths]
+    problems, expected = [], set()
+    gen_sha = generator_sha256()
+    for path in paths:
+        spec = read_spec(path)
+        out = os.path.join(out_dir, f"{spec.name}.py")
+        expected.add(os.path.abspath(out))
+        regenerate = f"run: ikgen build {path}"
+        try:
+            with open(out, encoding="utf-8") as fh:
+                text = fh.read()
+        except FileNotFoundError:
+            problems.append(f"{out}: missing (built from {path}); {regenerate}")
+            continue
+        if rebuild:
+            if text != render(path, out_dir)[1]:
+                problems.append(f"{out}: differs from what {path} generates; {regenerate}")
+            continue
+        header = parse_header(text)
+        if header is None:
+            problems.append(f"{out}: has no ikgen header (not generated, or hand-edited); {regenerate}")
+        elif body_sha256(split_body(text)) != header["body"]:
+            problems.append(f"{out}: was edited by hand (body-sha256 mismatch); {regenerate}")
+        elif header["source"] != spec.sha256():
+            problems.append(f"{out}: is stale: {path} changed since it was generated; {regenerate}")
+        elif header["generator"] != gen_sha or header["runtime"] != RUNTIME_SHA256:
+            problems.append(f"{out}: is stale: generated by another version of ikgen; {regenerate}")
+    if all_robots and os.path.isdir(out_dir):
+        for name in sorted(os.listdir(out_dir)):
+            full = os.path.abspath(os.path.join(out_dir, name))
+            if name.endswith(".py") and name != "__init__.py" and full not in expected:
+                problems.append(f"{os.path.join(out_dir, name)}: no robot file in {robots_dir}/ generates it; "
+                                "delete it or add its robot file")
+    return problems
+
+
+# -- loading ---------------------------------------------------------------------------------------
+def cache_dir():
+    root = os.environ.get("IKGEN_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "ikgen")
+    return root
+
+
+def import_generated(path):
+    """Import a generated module file, checking it was not edited by hand. -> module"""
+    from ikgen.codegen.render import body_sha256, parse_header, split_body
+
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except OSError as exc:
+        raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
+    header = parse_header(text)
+    if header is None:
+        raise StaleGeneratedError(f"{path}: has no ikgen header; it is not a generated module")
+    if body_sha256(split_body(text)) != header["body"]:
+        raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); regenerate it with ikgen build")
+    name = "ikgen_generated_" + hashlib.sha256(os.path.abspath(path).encode()).hexdigest()[:12] + "_" + \
+        os.path.splitext(os.path.basename(path))[0]
+    if name in sys.modules and getattr(sys.modules[name], "_IKGEN_BODY", None) == header["body"]:
+        return sys.modules[name]
+    module_spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(module_spec)
+    sys.modules[name] = module
+    try:
+        module_spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[name]
+        raise
+    module._IKGEN_BODY = header["body"]
+    return module
+
+
+def load(path, base=None, tip=None):
+    """A :class:`~ikgen.runtime.solver.Robot` for a robot file (.yaml/.urdf) or a generated .py.
+
+    Robot files are generated into a content-addressed cache ($IKGEN_CACHE_DIR, default
+    ~/.cache/ikgen), so a changed robot always gets a new module and numba cache."""
+    from ikgen.codegen.write import write_if_changed
+
+    path = os.fspath(path)
+    if path.endswith(".py"):
+        return import_generated(path).robot
+    from ikgen.codegen.render import generator_sha256
+    from ikgen.runtime import RUNTIME_SHA256
+
+    spec = read_spec(path, base=base, tip=tip)
+    key = hashlib.sha256(f"{spec.sha256()}|{generator_sha256()}|{RUNTIME_SHA256}".encode()).hexdigest()[:16]
+    target = os.path.join(cache_dir(), f"{spec.name}_{key}.py")
+    if not os.path.exists(target):
+        from ikgen.codegen.render import render_module
+        from ikgen.symbolic.model import build_model
+
+        write_if_changed(target, render_module(spec, build_model(spec), os.path.basename(path)))
+    return import_generated(target).robot

@@ -1,0 +1,161 @@
+"""ikgen's command line: build, solve, check. Errors: one line on stderr, exit code 2."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import ikgen
+from ikgen.errors import IkgenError
+
+_EPILOG_MAIN = """examples:
+  ikgen build robots/planar2r.yaml
+  ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton
+  ikgen check
+"""
+_EPILOG_BUILD = """example:
+  ikgen build robots/planar2r.yaml robots/ur5.yaml      # writes generated/planar2r.py, generated/ur5.py
+"""
+_EPILOG_SOLVE = """targets:
+  vector robots (FK-expression form): --target with one value per task coordinate
+  pose robots (DH/URDF):  --target X Y Z                position only (orientation free)
+                          --target X Y Z --quat X Y Z W  quaternion, (x, y, z, w) order
+                          --target X Y Z --quat-wxyz W X Y Z
+                          --target X Y Z --rpy R P Y     roll-pitch-yaw (rad), R = Rz(Y) Ry(P) Rx(R)
+                          --matrix M00 M01 ... M33       the 4x4 T_base_tool, row by row (16 numbers)
+exit code: 0 converged, 1 not converged, 2 bad input.
+
+example (the lecture's 2R arm, target (1, 1), guess (pi/3, pi/3)):
+  ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton --json
+"""
+_EPILOG_CHECK = """example:
+  ikgen check                    # every file in robots/ against generated/
+exit code: 0 in sync, 1 stale (each stale file is named), 2 bad input.
+"""
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="ikgen", description="Inverse kinematics by code generation: robot file -> "
+                                "sympy -> numba kernels + a shared jitted Newton/DLS loop.",
+                                epilog=_EPILOG_MAIN, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--version", action="version", version=f"ikgen {ikgen.__version__}")
+    sub = p.add_subparsers(dest="command", metavar="{build,solve,check}")
+
+    b = sub.add_parser("build", help="generate numba kernels for robot files", epilog=_EPILOG_BUILD,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    b.add_argument("files", nargs="+", metavar="FILE", help="robot files (.yaml, .urdf)")
+    b.add_argument("--out", default="generated", metavar="DIR", help="output folder (default: generated/)")
+    b.add_argument("--base", metavar="LINK", help="URDF: the chain's base link (default: the root)")
+    b.add_argument("--tip", metavar="LINK", help="URDF: the chain's tip link (default: the only leaf)")
+    b.add_argument("--quiet", action="store_true", help="print nothing on success")
+
+    s = sub.add_parser("solve", help="solve one IK problem", epilog=_EPILOG_SOLVE,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    s.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    s.add_argument("--target", nargs="+", type=float, metavar="V", help="target task values")
+    s.add_argument("--quat", nargs=4, type=float, metavar=("X", "Y", "Z", "W"), help="orientation, (x, y, z, w)")
+    s.add_argument("--quat-wxyz", nargs=4, type=float, metavar=("W", "X", "Y", "Z"), help="orientation, (w, x, y, z)")
+    s.add_argument("--rpy", nargs=3, type=float, metavar=("R", "P", "Y"), help="orientation, roll pitch yaw (rad)")
+    s.add_argument("--matrix", nargs=16, type=float, metavar="M", help="4x4 target pose, row-major")
+    s.add_argument("--guess", nargs="+", type=float, metavar="Q", help="start configuration (default: mid-limits)")
+    s.add_argument("--method", choices=("dls", "newton"), default="dls", help="dls (default) or newton")
+    s.add_argument("--tol", type=float, default=1e-10, help="tolerance (default 1e-10)")
+    s.add_argument("--max-iter", type=int, default=None, help="iteration budget (newton 100, dls 2000)")
+    s.add_argument("--restarts", type=int, default=None, help="random restarts (newton 0, dls 50)")
+    s.add_argument("--seed", type=int, default=0, help="seed of the restarts (default 0)")
+    s.add_argument("--base", metavar="LINK", help="URDF: base link")
+    s.add_argument("--tip", metavar="LINK", help="URDF: tip link")
+    s.add_argument("--json", action="store_true", help="print one JSON object")
+
+    c = sub.add_parser("check", help="fail when generated/ does not match robots/", epilog=_EPILOG_CHECK,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    c.add_argument("files", nargs="*", metavar="FILE", help="robot files (default: every file in robots/)")
+    c.add_argument("--out", default="generated", metavar="DIR", help="generated folder (default: generated/)")
+    c.add_argument("--rebuild", action="store_true", help="regenerate in memory and compare bytes (slower)")
+    return p
+
+
+
+
+
+
+def _target_from_args(robot, args):
+    from ikgen.runtime.targets import pose
+
+    if args.matrix is not None:
+        if args.target or args.quat or args.quat_wxyz or args.rpy:
+            raise ikgen.SolverInputError("--matrix gives the whole pose; do not combine it with --target/--quat/--rpy")
+        import numpy as np
+
+        return np.array(args.matrix).reshape(4, 4)
+    if not args.target:
+        raise ikgen.SolverInputError("--target: required (or --matrix for a pose robot)")
+    orientation = args.quat or args.quat_wxyz or args.rpy
+    if robot.task != "pose":
+        if orientation:
+            raise ikgen.SolverInputError(f"--quat/--rpy: robot '{robot.name}' has a {robot.task} task "
+                                         f"{robot.task_names}; give --target only")
+        return args.target
+    if len(args.target) != 3:
+        raise ikgen.SolverInputError(f"--target: a pose robot takes X Y Z (and --quat/--rpy), "
+                                     f"found {len(args.target)} values")
+    if not orientation:
+        return args.target
+    return pose(args.target, quat_xyzw=args.quat, quat_wxyz=args.quat_wxyz, rpy=args.rpy)
+
+
+def _cmd_build(args):
+    results = ikgen.build(args.files, out_dir=args.out, base=args.base, tip=args.tip)
+    if not args.quiet:
+        for r in results:
+            print(f"{r.output}: {'written' if r.changed else 'up to date'} (from {r.source})")
+    return 0
+
+
+def _cmd_solve(args):
+    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    target = _target_from_args(robot, args)
+    result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
+                      max_restarts=args.restarts, seed=args.seed)
+    if args.json:
+        data = result.to_dict()
+        data["joint_names"] = list(robot.joint_names)
+        print(json.dumps(data))
+    else:
+        print(f"{robot.name}: {result.status} after {result.iterations} iteration(s), "
+              f"{result.restarts} restart(s); error {result.error:.3g}")
+        for name, value in zip(robot.joint_names, result.q):
+            print(f"  {name} = {value:.12g}")
+    return 0 if result.converged else 1
+
+
+def _cmd_check(args):
+    problems = ikgen.check(args.files or None, out_dir=args.out, rebuild=args.rebuild)
+    for line in problems:
+        print(line)
+    if not problems:
+        print(f"{args.out}/ is up to date")
+    return 1 if problems else 0
+
+
+def main(argv=None) -> int:
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse already printed its one-line usage error
+        return 0 if exc.code == 0 else 2
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return {"build": _cmd_build, "solve": _cmd_solve, "check": _cmd_check}[args.command](args)
+    except IkgenError as exc:
+        print(f"ikgen: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("ikgen: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""KinematicModel -> KernelSpec list -> Python source text -> file."""

@@ -1,0 +1,62 @@
+"""Plan the kernels of a model: one sympy.cse per kernel over all its outputs."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ikgen.codegen.printer import to_code
+
+
+@dataclass
+class KernelSpec:
+    name: str
+    args: tuple            # argument names after q
+    doc: str
+    temps: list            # [(name, code)]
+    stores: list           # [(target, code)]  e.g. ("T_out[0, 3]", "_x4")
+    ops: int
+
+
+def _plan(name, args, doc, outputs):
+    """outputs: [(store target, sympy expr)]; exact zeros and constants are stored directly."""
+    exprs = [sp.sympify(e) for _, e in outputs]
+    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_x"), order="canonical")
+    ops = sum(sp.count_ops(e) for _, e in temps) + sum(sp.count_ops(e) for e in reduced)
+    return KernelSpec(name=name, args=args, doc=doc,
+                      temps=[(str(s), to_code(e)) for s, e in temps],
+                      stores=[(t, to_code(e)) for (t, _), e in zip(outputs, reduced)], ops=int(ops))
+
+
+def plan_kernels(model):
+    spec = model.spec
+    n, m = spec.dof, len(model.task_values) if spec.task != "pose" else 6
+    units = "rad" if all(j.type == "revolute" for j in spec.joints) else "rad (revolute) / m (prismatic)"
+    if spec.task == "pose":
+        value_name = "T_out"
+        value_doc = "T_out: (4, 4) T_base_tool, the tool pose in the base frame (m)"
+        value_outputs = [(f"T_out[{i // 3}, {i % 3}]", model.task_values[i]) for i in range(9)]
+        value_outputs += [(f"T_out[{i}, 3]", model.task_values[9 + i]) for i in range(3)]
+        value_outputs += [(f"T_out[3, {j}]", sp.Integer(1 if j == 3 else 0)) for j in range(4)]
+        jac_doc = "J_out: (6, n) geometric Jacobian in the base frame, rows [v (m/unit); omega (rad/unit)]"
+    else:
+        value_name = "mu_out"
+        names = ", ".join(spec.task_names)
+        value_doc = f"mu_out: ({m},) task coordinates ({names})"
+        value_outputs = [(f"mu_out[{i}]", v) for i, v in enumerate(model.task_values)]
+        jac_doc = f"J_out: ({m}, {n}) d(mu)/dq, row i = partial derivatives of {spec.task_names[0]}.. by q"
+    jac_outputs = [(f"J_out[{r}, {c}]", model.jacobian[r, c]) for r in range(m) for c in range(n)]
+    qdoc = f"q: ({n},) joint values in {units}"
+    kernels = [
+        _plan("fk", (value_name,), f"Forward kinematics. {qdoc}; {value_doc}.", value_outputs),
+        _plan("jacobian", ("J_out",), f"Jacobian. {qdoc}; {jac_doc}.", jac_outputs),
+        _plan("fk_jacobian", (value_name, "J_out"),
+              f"FK and Jacobian from one shared CSE (the solver's kernel). {qdoc}; {value_doc}; {jac_doc}.",
+              value_outputs + jac_outputs),
+    ]
+    k = len(model.points)
+    d = len(model.points[0]) if k else (3 if spec.task != "vector" else min(max(m, 2), 3))
+    point_outputs = [(f"P_out[{i}, {j}]", p[j]) for i, p in enumerate(model.points) for j in range(d)]
+    kernels.append(_plan("points", ("P_out",), f"Drawable points (joint origins, tool). {qdoc}; "
+                         f"P_out: ({k}, {d}) positions (m).", point_outputs))
+    return kernels, (k, d)

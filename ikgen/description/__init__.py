@@ -1,0 +1,1 @@
+"""Robot descriptions: files -> :class:`~ikgen.description.spec.RobotSpec` (plain data, no sympy)."""

@@ -1,0 +1,188 @@
+"""Safe parsing of the arithmetic expressions a robot file may contain.
+
+A robot file is data: nothing in it may ever run code. Expressions are parsed with
+``ast.parse(mode="eval")`` (which only builds a tree, it executes nothing) and every node is
+checked against a whitelist before anything else sees it; there is no ``eval``, no ``sympify``
+of raw text. The same walker builds the sympy expression later (``ikgen.symbolic.expr``), so
+what was validated is exactly what gets built.
+"""
+from __future__ import annotations
+
+import ast
+import math
+
+from ikgen.errors import ExpressionError
+
+#: Functions an expression may call, name -> number of arguments.
+FUNCTIONS = {
+    "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
+    "sqrt": 1, "exp": 1, "log": 1,
+}
+#: Named constants an expression may use.
+CONSTANTS = ("pi",)
+
+MAX_LENGTH = 2000      # characters; a robot's longest real expression is a few hundred
+MAX_NODES = 400        # AST nodes
+MAX_DEPTH = 40         # nesting of operations
+MAX_EXPONENT = 16      # |p| in x**p; p must be a number (x**1e9 would blow up sympy)
+MAX_MAGNITUDE = 1e12   # |literal|
+
+_BINOPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
+_UNOPS = {ast.UAdd: "+", ast.USub: "-"}
+
+
+class Builder:
+    """Callbacks that turn checked nodes into values; the default builds nothing (validation)."""
+
+    def number(self, value, text):
+        return None
+
+    def name(self, name):
+        return None
+
+    def call(self, func, args):
+        return None
+
+    def binop(self, op, left, right):
+        return None
+
+    def unop(self, op, operand):
+        return None
+
+
+def parse_expression(text, allowed_names, builder: Builder | None = None):
+    """Check ``text`` against the grammar and build it with ``builder``.
+
+    ``allowed_names``: symbols the expression may use besides ``pi``. Raises
+    :class:`ExpressionError` with a one-line reason (no file; the caller adds where).
+    """
+    builder = builder or Builder()
+    if isinstance(text, bool):
+        raise ExpressionError(f"expected a number or an expression string, found {text!r}")
+    if isinstance(text, (int, float)):
+        return _number(float(text) if isinstance(text, float) else text, repr(text), builder)
+    if not isinstance(text, str):
+        raise ExpressionError(f"expected a number or an expression string, found {type(text).__name__}")
+    if len(text) > MAX_LENGTH:
+        raise ExpressionError(f"expression is {len(text)} characters long; at most {MAX_LENGTH} are allowed")
+    if not text.strip():
+        raise ExpressionError("expression is empty")
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except (SyntaxError, ValueError) as exc:
+        raise ExpressionError(f"cannot parse expression {text!r}: {getattr(exc, 'msg', exc)}") from None
+    except (RecursionError, MemoryError):
+        raise ExpressionError("expression is nested too deeply") from None
+    count = sum(1 for _ in ast.walk(tree))
+    if count > MAX_NODES:
+        raise ExpressionError(f"expression has {count} parts; at most {MAX_NODES} are allowed")
+    allowed = set(allowed_names)
+    return _walk(tree.body, allowed, builder, 0, text)
+
+
+def _number(value, text, builder):
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ExpressionError(f"number {text} is not finite")
+    if abs(value) > MAX_MAGNITUDE:
+        raise ExpressionError(f"number {text} is larger than {MAX_MAGNITUDE:g} in magnitude")
+    return builder.number(value, text)
+
+
+def _walk(node, allowed, builder, depth, text):
+    if depth > MAX_DEPTH:
+        raise ExpressionError(f"expression {text!r} is nested more than {MAX_DEPTH} levels deep")
+    if isinstance(node, ast.Constant):
+        value = node.value
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ExpressionError(f"only numbers may appear as literals, found {value!r} in {text!r}")
+        return _number(value, ast.get_source_segment(text.strip(), node) or repr(value), builder)
+    if isinstance(node, ast.Name):
+        if node.id in allowed or node.id in CONSTANTS:
+            return builder.name(node.id)
+        if node.id in FUNCTIONS:
+            raise ExpressionError(f"function '{node.id}' must be called, as in {node.id}(x), in {text!r}")
+        from ikgen.errors import did_you_mean
+
+        raise ExpressionError(
+            f"unknown name '{node.id}' in {text!r}; expected a joint variable, a parameter or pi"
+            + did_you_mean(node.id, sorted(allowed) + list(CONSTANTS))
+        )
+    if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
+        op = _BINOPS[type(node.op)]
+        if op == "**":
+            exponent = node.right
+            sign = 1
+            if isinstance(exponent, ast.UnaryOp) and type(exponent.op) in _UNOPS:
+                sign = -1 if isinstance(exponent.op, ast.USub) else 1
+                exponent = exponent.operand
+            if not (isinstance(exponent, ast.Constant) and isinstance(exponent.value, (int, float))
+                    and not isinstance(exponent.value, bool)):
+                raise ExpressionError(f"exponents must be numbers, in {text!r}")
+            if abs(exponent.value) > MAX_EXPONENT:
+                raise ExpressionError(
+                    f"exponent {sign * exponent.value} is too large (at most {MAX_EXPONENT}) in {text!r}")
+        left = _walk(node.left, allowed, builder, depth + 1, text)
+        right = _walk(node.right, allowed, builder, depth + 1, text)
+        return builder.binop(op, left, right)
+    if isinstance(node, ast.UnaryOp) and type(node.op) in _UNOPS:
+        return builder.unop(_UNOPS[type(node.op)], _walk(node.operand, allowed, builder, depth + 1, text))
+    if isinstance(node, ast.Call):
+        if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
+            what = node.func.id if isinstance(node.func, ast.Name) else ast.dump(node.func)[:40]
+            raise ExpressionError(
+                f"call of '{what}' is not allowed in {text!r}; allowed functions: {', '.join(FUNCTIONS)}")
+        if node.keywords or len(node.args) != FUNCTIONS[node.func.id]:
+            raise ExpressionError(
+                f"{node.func.id} takes {FUNCTIONS[node.func.id]} argument(s) in {text!r}")
+        args = [_walk(a, allowed, builder, depth + 1, text) for a in node.args]
+        return builder.call(node.func.id, args)
+    kind = type(node).__name__
+    raise ExpressionError(f"{kind} is not allowed in {text!r}; use numbers, names, + - * / ** and "
+                          f"the functions {', '.join(FUNCTIONS)}")
+
+
+class _FloatBuilder(Builder):
+    """Evaluates a checked expression to a float (limits, numeric parameters)."""
+
+    _FUNCS = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "asin": math.asin, "acos": math.acos,
+              "atan": math.atan, "atan2": math.atan2, "sqrt": math.sqrt, "exp": math.exp, "log": math.log}
+
+    def __init__(self, values):
+        self.values = values
+
+    def number(self, value, text):
+        return float(value)
+
+    def name(self, name):
+        return math.pi if name == "pi" else float(self.values[name])
+
+    def call(self, func, args):
+        return self._FUNCS[func](*args)
+
+    def binop(self, op, left, right):
+        if op == "+":
+            return left + right
+        if op == "-":
+            return left - right
+        if op == "*":
+            return left * right
+        if op == "/":
+            return left / right
+        return left ** right
+
+    def unop(self, op, operand):
+        return -operand if op == "-" else operand
+
+
+def evaluate(text, values=None) -> float:
+    """The float value of a constant expression such as ``-2*pi/3`` (names from ``values``)."""
+    values = values or {}
+    try:
+        result = parse_expression(text, values.keys(), _FloatBuilder(values))
+    except (ZeroDivisionError, OverflowError, ValueError) as exc:
+        if isinstance(exc, ExpressionError):
+            raise
+        raise ExpressionError(f"cannot evaluate {text!r}: {exc}") from None
+    if isinstance(result, complex) or not math.isfinite(result):
+        raise ExpressionError(f"{text!r} does not evaluate to a finite real number")
+    return float(result)

@@ -1,0 +1,171 @@
+"""Rotations: the rotation logarithm and the task residuals the solver loop minimises.
+
+Error twist convention (pose tasks), frame=0 "base" (the default):
+    e = [p_target - p ; log(R_target R^T)^vee]      both expressed in the base frame,
+so that for a small joint step dq, e ~= J dq with J the geometric Jacobian in the base frame.
+frame=1 "tool": e = [R^T (p_target - p) ; log(R^T R_target)^vee], in the current tool frame,
+with J rotated the same way (rows 0-2 and 3-5 premultiplied by R^T). Masks on rotation
+about the tool axis (5-DOF tasks) need the tool frame.
+"""
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+
+@numba.njit(inline="always")
+def rotation_log(R, w):
+    """w = log(R)^vee (3,), the rotation vector of the 3x3 rotation R. Returns the angle.
+
+    Accurate everywhere: near 0 it uses theta/sin(theta) ~ 1 + theta^2/6, near pi it takes the
+    axis from the symmetric part of R instead of the vanishing skew part."""
+    vx = 0.5 * (R[2, 1] - R[1, 2])
+    vy = 0.5 * (R[0, 2] - R[2, 0])
+    vz = 0.5 * (R[1, 0] - R[0, 1])
+    s = math.sqrt(vx * vx + vy * vy + vz * vz)       # sin(theta)
+    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)    # cos(theta)
+    theta = math.atan2(s, c)
+    if c > 0.0:
+        if s < 1e-8:
+            f = 1.0 + s * s / 6.0
+        else:
+            f = theta / s
+        w[0] = f * vx
+        w[1] = f * vy
+        w[2] = f * vz
+        return theta
+    # theta >= pi/2: (R + R^T)/2 - cos(theta) I = (1 - cos(theta)) a a^T
+    one_c = 1.0 - c
+    b00 = R[0, 0] - c
+    b11 = R[1, 1] - c
+    b22 = R[2, 2] - c
+    if b00 >= b11 and b00 >= b22:
+        ax = math.sqrt(max(b00, 0.0) / one_c)
+        ay = 0.5 * (R[0, 1] + R[1, 0]) / (one_c * ax)
+        az = 0.5 * (R[0, 2] + R[2, 0]) / (one_c * ax)
+    elif b11 >= b22:
+        ay = math.sqrt(max(b11, 0.0) / one_c)
+        ax = 0.5 * (R[0, 1] + R[1, 0]) / (one_c * ay)
+        az = 0.5 * (R[1, 2] + R[2, 1]) / (one_c * ay)
+    else:
+        az = math.sqrt(max(b22, 0.0) / one_c)
+        ax = 0.5 * (R[0, 2] + R[2, 0]) / (one_c * az)
+        ay = 0.5 * (R[1, 2] + R[2, 1]) / (one_c * az)
+    norm = math.sqrt(ax * ax + ay * ay + az * az)
+    ax /= norm
+    ay /= norm
+    az /= norm
+    if ax * vx + ay * vy + az * vz < 0.0:  # the skew part fixes the sign (moot at exactly pi)
+        ax = -ax
+        ay = -ay
+        az = -az
+    w[0] = theta * ax
+    w[1] = theta * ay
+    w[2] = theta * az
+    return theta
+
+
+@numba.njit
+def pose_residual(F, target, frame, J, e, weights, work):
+    """Residual of a pose task. F, target: (4, 4) T_base_tool now and wanted; J: (6, n)
+    geometric Jacobian, rotated in place into the error frame; e: (6,) out; weights: (6,)
+    (components with weight 0 do not count towards convergence); work: (3, 3) scratch.
+
+    Returns (measure, position error, orientation error): the norms of the weighted-in
+    position and rotation parts, and measure = max of the two."""
+    E = work
+    if frame == 0:
+        for i in range(3):
+            e[i] = target[i, 3] - F[i, 3]
+            for j in range(3):
+                E[i, j] = (target[i, 0] * F[j, 0] + target[i, 1] * F[j, 1] + target[i, 2] * F[j, 2])
+    else:
+        for i in range(3):
+            e[i] = (F[0, i] * (target[0, 3] - F[0, 3]) + F[1, i] * (target[1, 3] - F[1, 3])
+                    + F[2, i] * (target[2, 3] - F[2, 3]))
+            for j in range(3):
+                E[i, j] = F[0, i] * target[0, j] + F[1, i] * target[1, j] + F[2, i] * target[2, j]
+        n = J.shape[1]
+        for k in range(n):
+            for base in (0, 3):
+                a = J[base, k]
+                b = J[base + 1, k]
+                c = J[base + 2, k]
+                for i in range(3):
+                    J[base + i, k] = F[0, i] * a + F[1, i] * b + F[2, i] * c
+    rotation_log(E, e[3:])
+    pos = 0.0
+    rot = 0.0
+    for i in range(3):
+        if weights[i] != 0.0:
+            pos += e[i] * e[i]
+        if weights[3 + i] != 0.0:
+            rot += e[3 + i] * e[3 + i]
+    pos = math.sqrt(pos)
+    rot = math.sqrt(rot)
+    return max(pos, rot), pos, rot
+
+
+@numba.njit
+def vector_residual(F, target, frame, J, e, weights, work):
+    """Residual of a vector task (FK-expression robots, position-only chains):
+    e = target - F, measure = max |e_i| over weighted-in components (the lecture's test)."""
+    m = e.shape[0]
+    measure = 0.0
+    for i in range(m):
+        e[i] = target[i] - F[i]
+        if weights[i] != 0.0 and abs(e[i]) > measure:
+            measure = abs(e[i])
+    return measure, measure, 0.0
+
+
+# -- numpy helpers for the Python side (targets, checks, tests) ---------------------------------
+def rotation_log_np(R) -> np.ndarray:
+    """numpy wrapper of :func:`rotation_log` for one (3, 3) rotation."""
+    w = np.empty(3)
+    rotation_log(np.ascontiguousarray(R, dtype=np.float64), w)
+    return w
+
+
+def rotation_error(R_a, R_b) -> float:
+    """Angle (rad) of R_a^T R_b, accurate for tiny and near-pi angles."""
+    return float(np.linalg.norm(rotation_log_np(np.asarray(R_a).T @ np.asarray(R_b))))
+
+
+def quat_to_matrix(qx, qy, qz, qw) -> np.ndarray:
+    """Unit quaternion (x, y, z, w) -> (3, 3) rotation."""
+    return np.array([
+        [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+        [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+        [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]])
+
+
+def matrix_to_quat(R) -> np.ndarray:
+    """(3, 3) rotation -> unit quaternion (x, y, z, w) with w >= 0 (Shepperd's method)."""
+    R = np.asarray(R, dtype=float)
+    tr = R[0, 0] + R[1, 1] + R[2, 2]
+    if tr > 0:
+        s = 2.0 * math.sqrt(tr + 1.0)
+        q = np.array([(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s])
+    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
+        q = np.array([0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s, (R[2, 1] - R[1, 2]) / s])
+    elif R[1, 1] > R[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
+        q = np.array([(R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s, (R[0, 2] - R[2, 0]) / s])
+    else:
+        s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
+        q = np.array([(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s, (R[1, 0] - R[0, 1]) / s])
+    q /= np.linalg.norm(q)
+    return -q if q[3] < 0 else q
+
+
+def rpy_to_matrix(roll, pitch, yaw) -> np.ndarray:
+    """URDF/ROS fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    cr, sr, cp, sp_, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
+                               math.cos(yaw), math.sin(yaw))
+    return np.array([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
+                     [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
+                     [-sp_, cp * sr, cp * cr]])

@@ -1,0 +1,282 @@
+"""The shared solver loop: Newton-Raphson (the lecture) and damped least squares, jitted end to
+end. Generated modules call :func:`solve` from their own cached entry point with their fused
+``fk_jacobian`` kernel and the residual of their task, so one loop serves every robot.
+
+Packed arguments (few arguments keep the Python -> numba call cheap):
+    params  float64[3]: tol, lambda0 (initial damping, relative to max diag(J^T W J)), step_max (rad or m)
+    iparams int64[6]:   method (0 newton, 1 dls), max_iter (total over restarts), max_restarts,
+                        seed, frame (0 base, 1 tool; pose tasks), attempt_iter (dls: iterations per start)
+    info    float64[7]: out: status, iterations, restarts, error, position error, orientation error,
+                        number of history rows written
+    hist    float64[H, n + 1]: out: every iterate q (columns 0..n-1) and its error (column n);
+                        H = 0 records nothing.
+"""
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from ikgen.runtime.linalg import cholesky_solve, lu_solve
+
+CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE = 0, 1, 2, 3, 4, 5
+STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite")
+NEWTON, DLS = 0, 1
+TWO_PI = 2.0 * math.pi
+_LAMBDA_MAX = 1e12   # relative damping beyond which a start is declared stuck
+_LAMBDA_MIN = 1e-15  # relative floor: keeps A SPD, small enough not to slow quadratic convergence
+
+
+@numba.njit(inline="always")
+def _rand(state):
+    """splitmix64: a uniform float in [0, 1); state is a uint64[1] (deterministic per seed)."""
+    state[0] += np.uint64(0x9E3779B97F4A7C15)
+    z = state[0]
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    z = z ^ (z >> np.uint64(31))
+    return float(z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+
+
+@numba.njit(inline="always")
+def wrap_angle(x):
+    """x wrapped into [-pi, pi)."""
+    return x - TWO_PI * math.floor((x + math.pi) / TWO_PI)
+
+
+@numba.njit(inline="always")
+def _within(q, lower, upper, continuous):
+    for i in range(q.shape[0]):
+        if not continuous[i] and (q[i] < lower[i] or q[i] > upper[i]):
+            return False
+    return True
+
+
+@numba.njit(inline="always")
+def _project(q, lower, upper, continuous, clamp):
+    for i in range(q.shape[0]):
+        if continuous[i]:
+            q[i] = wrap_angle(q[i])
+        elif clamp:
+            if q[i] < lower[i]:
+                q[i] = lower[i]
+            elif q[i] > upper[i]:
+                q[i] = upper[i]
+
+
+@numba.njit
+def _newton_step(J, e, weights, dq, A, b):
+    """dq solving (W J) dq = W e: exactly for square J (the lecture's J^-1), minimum-norm for
+    wide J, least squares for tall J. False when singular to working precision."""
+    m, n = J.shape
+    if m == n:
+        for i in range(m):
+            b[i] = weights[i] * e[i]
+            for j in range(n):
+                A[i, j] = weights[i] * J[i, j]
+        return lu_solve(A[:m, :n], b[:m], dq, 1e-12)
+    if m < n:  # dq = J^T (J J^T)^-1 e
+        for i in range(m):
+            b[i] = weights[i] * e[i]
+            for j in range(m):
+                s = 0.0
+                for k in range(n):
+                    s += J[i, k] * J[j, k]
+                A[i, j] = weights[i] * weights[j] * s
+        y = b[m:2 * m]
+        if not lu_solve(A[:m, :m], b[:m], y, 1e-12):
+            return False
+        for k in range(n):
+            s = 0.0
+            for i in range(m):
+                s += weights[i] * J[i, k] * y[i]
+            dq[k] = s
+        return True
+    for i in range(n):  # dq = (J^T J)^-1 J^T e
+        s = 0.0
+        for k in range(m):
+            s += weights[k] * weights[k] * J[k, i] * e[k]
+        b[i] = s
+        for j in range(n):
+            s = 0.0
+            for k in range(m):
+                s += weights[k] * weights[k] * J[k, i] * J[k, j]
+            A[i, j] = s
+    return lu_solve(A[:n, :n], b[:n], dq, 1e-12)
+
+
+@numba.njit(inline="always")  # inlined into each generated entry point: the kernels become static calls
+def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, iparams,
+          F, J, q_out, info, hist):
+    """Solve residual(fk(q)) = 0 from q0; see the module docstring for the packed arguments.
+
+    fkj(q, F, J) fills the task value F and Jacobian J at q; residual(F, target, frame, J, e,
+    weights, work) fills e and returns (error, position error, orientation error).
+    The answer written to q_out is the best iterate found (within limits when one was);
+    status CONVERGED means its own FK matched the target within tol and it is within limits.
+    """
+    n = q0.shape[0]
+    m = J.shape[0]
+    tol = params[0]
+    lambda0 = params[1]
+    step_max = params[2]
+    method = iparams[0]
+    max_iter = iparams[1]
+    max_restarts = iparams[2]
+    frame = iparams[4]
+    attempt_max = iparams[5]
+    H = hist.shape[0]
+    k = max(m, n)
+
+    q = np.empty(n)
+    qt = np.empty(n)
+    dq = np.empty(n)
+    best_q = np.empty(n)
+    e = np.empty(m)
+    g = np.empty(n)
+    A = np.empty((n, n))
+    M = np.empty((k, k))
+    b = np.empty(2 * k)
+    work = np.empty((3, 3))
+    rng = np.empty(1, dtype=np.uint64)
+    rng[0] = np.uint64(iparams[3]) * np.uint64(0x2545F4914F6CDD1D) + np.uint64(1)
+
+    for i in range(n):
+        q[i] = q0[i]
+    _project(q, lower, upper, continuous, method == DLS)
+
+    total = 0
+    restarts = 0
+    rows = 0
+    status = MAX_ITER
+    best = np.inf
+    best_pos = np.inf
+    best_rot = np.inf
+    best_within = False
+    have_best = False
+
+    while True:
+        fkj(q, F, J)
+        err, pos, rot = residual(F, target, frame, J, e, weights, work)
+        attempt = 0
+        lam = -1.0
+        scale = 1.0
+        E = 0.0
+        while True:
+            if not math.isfinite(err):
+                status = NONFINITE
+                break
+            if rows < H:
+                for i in range(n):
+                    hist[rows, i] = q[i]
+                hist[rows, n] = err
+                rows += 1
+            within = _within(q, lower, upper, continuous)
+            if (not have_best) or (within and not best_within) or (within == best_within and err < best):
+                have_best = True
+                best = err
+                best_pos = pos
+                best_rot = rot
+                best_within = within
+                for i in range(n):
+                    best_q[i] = q[i]
+            if err < tol:
+                status = CONVERGED if within else OUT_OF_LIMITS
+                break
+            if total >= max_iter:
+                status = MAX_ITER
+                break
+            if method == NEWTON:
+                if not _newton_step(J, e, weights, dq, M, b):
+                    status = SINGULAR
+                    break
+                total += 1
+                for i in range(n):
+                    q[i] += dq[i]
+                _project(q, lower, upper, continuous, False)
+                fkj(q, F, J)
+                err, pos, rot = residual(F, target, frame, J, e, weights, work)
+                continue
+            # -- damped least squares (Levenberg-Marquardt with projection onto the limits) --
+            if attempt >= attempt_max:
+                status = STALLED
+                break
+            attempt += 1
+            total += 1
+            E = 0.0
+            for r in range(m):
+                e[r] *= weights[r]
+                E += e[r] * e[r]
+            for i in range(n):
+                s = 0.0
+                for r in range(m):
+                    s += weights[r] * J[r, i] * e[r]
+                g[i] = s
+                for j in range(i + 1):
+                    s = 0.0
+                    for r in range(m):
+                        s += weights[r] * weights[r] * J[r, i] * J[r, j]
+                    A[i, j] = s
+            if lam < 0.0:
+                scale = 0.0
+                for i in range(n):
+                    scale = max(scale, A[i, i])
+                scale = max(scale, 1e-30)
+                lam = lambda0 * scale
+            accepted = False
+            while lam < _LAMBDA_MAX * scale:
+                for i in range(n):
+                    for j in range(i + 1):
+                        M[i, j] = A[i, j]
+                    M[i, i] += lam
+                    b[i] = g[i]
+                if not cholesky_solve(M[:n, :n], b[:n], dq):
+                    lam *= 10.0
+                    continue
+                big = 0.0
+                for i in range(n):
+                    big = max(big, abs(dq[i]))
+                shrink = step_max / big if big > step_max else 1.0
+                for i in range(n):
+                    qt[i] = q[i] + shrink * dq[i]
+                _project(qt, lower, upper, continuous, True)
+                fkj(qt, F, J)
+                err_t, pos_t, rot_t = residual(F, target, frame, J, e, weights, work)
+                Et = 0.0
+                for r in range(m):
+                    Et += weights[r] * weights[r] * e[r] * e[r]
+                if math.isfinite(err_t) and Et < E:
+                    accepted = True
+                    for i in range(n):
+                        q[i] = qt[i]
+                    err, pos, rot = err_t, pos_t, rot_t
+                    lam = max(lam * 0.1, _LAMBDA_MIN * scale)
+                    break
+                lam *= 10.0
+            if not accepted:
+                status = STALLED
+                break
+        if status == CONVERGED or total >= max_iter or restarts >= max_restarts:
+            break
+        restarts += 1
+        for i in range(n):
+            u = _rand(rng)
+            q[i] = lower[i] + u * (upper[i] - lower[i])
+        _project(q, lower, upper, continuous, method == DLS)
+
+    if have_best:
+        for i in range(n):
+            q_out[i] = best_q[i]
+        if status != CONVERGED and best < tol and best_within:
+            status = CONVERGED  # an earlier iterate of this solve already met the target
+    else:  # nothing finite was ever evaluated: hand back the (finite) start
+        for i in range(n):
+            q_out[i] = q0[i] if math.isfinite(q0[i]) else 0.0
+    info[0] = status
+    info[1] = total
+    info[2] = restarts
+    info[3] = best
+    info[4] = best_pos
+    info[5] = best_rot
+    info[6] = rows

@@ -1,0 +1,1 @@
+"""Exact symbolic kinematics (sympy): RobotSpec -> KinematicModel."""

@@ -1,0 +1,122 @@
+"""KinematicModel: exact forward kinematics and Jacobian of a RobotSpec.
+
+For a chain (DH or URDF) the task is the tool pose ``T_base_tool`` (4x4) and the Jacobian is
+the 6xn geometric Jacobian in the base frame: rows 0-2 the linear velocity of the tool
+origin, rows 3-5 the angular velocity, both expressed in the base frame. For the FK
+expression form the task is the vector ``mu(q)`` and the Jacobian is d(mu)/dq, the
+lecture's board of partial derivatives.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ikgen.description.spec import AxisLink, DHLink, RobotSpec, Transform
+from ikgen.symbolic import transforms as tf
+from ikgen.symbolic.expr import to_sympy
+
+
+@dataclass
+class KinematicModel:
+    spec: RobotSpec
+    q: tuple                 # joint symbols q0..q{n-1}
+    task_values: list        # vector task: mu entries; pose: the 12 entries of T (R row-major, then p)
+    jacobian: sp.Matrix      # (m, n)
+    points: list             # list of point tuples (k points of dimension 2 or 3) for drawing
+
+
+def joint_symbols(n):
+    return tuple(sp.Symbol(f"q{i}", real=True) for i in range(n))
+
+
+def build_model(spec: RobotSpec) -> KinematicModel:
+    q = joint_symbols(spec.dof)
+    params = {name: sp.Float(value) if value != int(value) else sp.Integer(int(value))
+              for name, value in spec.parameters}
+    if spec.form == "fk":
+        return _fk_model(spec, q, params)
+    return _chain_model(spec, q, params)
+
+
+def _fk_model(spec, q, params):
+    symbols = dict(params)
+    symbols.update({j.name: q[i] for i, j in enumerate(spec.joints)})
+    mu = [to_sympy(text, symbols) for _, text in spec.fk]
+    J = sp.Matrix(mu).jacobian(sp.Matrix(q))
+    points = [tuple(to_sympy(t, symbols) for t in coords) for _, coords in spec.points]
+    return KinematicModel(spec, q, mu, J, points)
+
+
+def _transform_matrix(transform: Transform | None, symbols):
+    if transform is None:
+        return sp.eye(4)
+    xyz = [to_sympy(v, symbols) for v in transform.xyz]
+    rpy = [to_sympy(v, symbols) for v in transform.rpy]
+    return tf.xyz_rpy(xyz, rpy)
+
+
+def chain_frames(spec: RobotSpec, q, params):
+    """Walk the chain: returns (T_base_tool, [(T_base_joint_i, axis_i, prismatic_i)], origins).
+
+    ``T_base_joint_i`` is the frame the joint moves in (before its own motion); ``axis_i`` its
+    unit axis in that frame; ``origins`` the positions of every joint frame and the tool."""
+    symbols = dict(params)
+    T = _transform_matrix(spec.base, symbols)
+    joints, origins = [], [tuple(T[:3, 3])]
+    for link in spec.chain:
+        if isinstance(link, DHLink):
+            joint = spec.joints[link.joint]
+            a, alpha, d, theta = (to_sympy(getattr(link, k), symbols) for k in ("a", "alpha", "d", "theta"))
+            prismatic = joint.type == "prismatic"
+            if link.convention == "standard":
+                # the joint moves about/along z of the previous frame
+                joints.append((T, (0, 0, 1), prismatic))
+                T = T * tf.dh("standard", a, alpha, d + (q[link.joint] if prismatic else 0),
+                              theta + (0 if prismatic else q[link.joint]))
+            else:
+                T = T * tf.rot_x(alpha) * tf.trans(a, 0, 0)
+                joints.append((T, (0, 0, 1), prismatic))
+                T = T * tf.rot_z(theta + (0 if prismatic else q[link.joint])) * \
+                    tf.trans(0, 0, d + (q[link.joint] if prismatic else 0))
+        elif isinstance(link, AxisLink):
+            T = T * _transform_matrix(link.origin, symbols)
+            if link.joint is not None:
+                joint = spec.joints[link.joint]
+                prismatic = joint.type == "prismatic"
+                axis = tuple(sp.nsimplify(a) if float(a).is_integer() else sp.Float(a) for a in link.axis)
+                joints.append((T, axis, prismatic))
+                T = T * tf.axis_motion(axis, q[link.joint], prismatic)
+        else:  # pragma: no cover - spec construction guarantees the kinds
+            raise TypeError(type(link))
+        origins.append(tuple(T[:3, 3]))
+    T = T * _transform_matrix(spec.tool, symbols)
+    origins.append(tuple(T[:3, 3]))
+    return T, joints, _dedupe_points(origins)
+
+
+def _dedupe_points(points):
+    out = []
+    for p in points:
+        if not out or tuple(p) != tuple(out[-1]):  # structural: drops the obvious repeats only
+            out.append(p)
+    return out
+
+
+def _chain_model(spec, q, params):
+    T, joints, origins = chain_frames(spec, q, params)
+    p = T[:3, 3]
+    n = spec.dof
+    J = sp.zeros(6, n)
+    order = [link.joint for link in spec.chain if getattr(link, "joint", None) is not None]
+    for (T_j, axis, prismatic), i in zip(joints, order):
+        z = T_j[:3, :3] * sp.Matrix(axis)
+        if prismatic:
+            J[:3, i] = z
+        else:
+            J[:3, i] = z.cross(p - T_j[:3, 3])
+            J[3:, i] = z
+    if spec.task == "position":
+        return KinematicModel(spec, q, list(p), J[:3, :], origins)
+    values = [T[r, c] for r in range(3) for c in range(3)] + list(p)
+    return KinematicModel(spec, q, values, J, origins)

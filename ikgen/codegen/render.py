@@ -88,13 +88,15 @@ _runtime.check_runtime(RUNTIME_SHA256, __name__, SOURCE)
 
 $kernels
 
-@numba.njit(cache=True)
+# reassoc/contract let LLVM vectorise the loop's small dot products; no "no-NaN" assumptions,
+# so the loop's finiteness checks stay valid.
+@numba.njit(cache=True, fastmath={"reassoc", "contract"})
 def solve_into(target, q0, weights, params, iparams, q_out, info, hist):
     """One IK solve, all iterations and restarts in this call (see ikgen.runtime.loop).
     target: $target_doc; q0, q_out: ($dof,); weights: ($task_dim,)."""
     F = np.empty($value_shape)
     J = np.empty(($task_dim, $dof))
-    _loop.solve(fk_jacobian, $residual, Q_LOWER, Q_UPPER, CONTINUOUS, target, q0, weights, params, iparams,
+    _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, target, q0, weights, params, iparams,
                 F, J, q_out, info, hist)
 
 

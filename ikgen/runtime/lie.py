@@ -16,77 +16,102 @@ import numpy as np
 
 
 @numba.njit(inline="always")
-def rotation_log(R, w):
-    """w = log(R)^vee (3,), the rotation vector of the 3x3 rotation R. Returns the angle.
+def _log_entries(r00, r01, r02, r10, r11, r12, r20, r21, r22):
+    """(wx, wy, wz) = log(R)^vee for the rotation with entries r_ij (scalars: no array views,
+    which cost reference counting in the hot loop).
 
     Accurate everywhere: near 0 it uses theta/sin(theta) ~ 1 + theta^2/6, near pi it takes the
     axis from the symmetric part of R instead of the vanishing skew part."""
-    vx = 0.5 * (R[2, 1] - R[1, 2])
-    vy = 0.5 * (R[0, 2] - R[2, 0])
-    vz = 0.5 * (R[1, 0] - R[0, 1])
+    vx = 0.5 * (r21 - r12)
+    vy = 0.5 * (r02 - r20)
+    vz = 0.5 * (r10 - r01)
     s = math.sqrt(vx * vx + vy * vy + vz * vz)       # sin(theta)
-    c = 0.5 * (R[0, 0] + R[1, 1] + R[2, 2] - 1.0)    # cos(theta)
-    theta = math.atan2(s, c)
+    c = 0.5 * (r00 + r11 + r22 - 1.0)                # cos(theta)
     if c > 0.0:
         if s < 1e-8:
             f = 1.0 + s * s / 6.0
         else:
-            f = theta / s
-        w[0] = f * vx
-        w[1] = f * vy
-        w[2] = f * vz
-        return theta
+            f = math.atan2(s, c) / s
+        return f * vx, f * vy, f * vz
+    theta = math.atan2(s, c)
     # theta >= pi/2: (R + R^T)/2 - cos(theta) I = (1 - cos(theta)) a a^T
     one_c = 1.0 - c
-    b00 = R[0, 0] - c
-    b11 = R[1, 1] - c
-    b22 = R[2, 2] - c
+    b00 = r00 - c
+    b11 = r11 - c
+    b22 = r22 - c
     if b00 >= b11 and b00 >= b22:
         ax = math.sqrt(max(b00, 0.0) / one_c)
-        ay = 0.5 * (R[0, 1] + R[1, 0]) / (one_c * ax)
-        az = 0.5 * (R[0, 2] + R[2, 0]) / (one_c * ax)
+        ay = 0.5 * (r01 + r10) / (one_c * ax)
+        az = 0.5 * (r02 + r20) / (one_c * ax)
     elif b11 >= b22:
         ay = math.sqrt(max(b11, 0.0) / one_c)
-        ax = 0.5 * (R[0, 1] + R[1, 0]) / (one_c * ay)
-        az = 0.5 * (R[1, 2] + R[2, 1]) / (one_c * ay)
+        ax = 0.5 * (r01 + r10) / (one_c * ay)
+        az = 0.5 * (r12 + r21) / (one_c * ay)
     else:
         az = math.sqrt(max(b22, 0.0) / one_c)
-        ax = 0.5 * (R[0, 2] + R[2, 0]) / (one_c * az)
-        ay = 0.5 * (R[1, 2] + R[2, 1]) / (one_c * az)
+        ax = 0.5 * (r02 + r20) / (one_c * az)
+        ay = 0.5 * (r12 + r21) / (one_c * az)
     norm = math.sqrt(ax * ax + ay * ay + az * az)
-    ax /= norm
-    ay /= norm
-    az /= norm
     if ax * vx + ay * vy + az * vz < 0.0:  # the skew part fixes the sign (moot at exactly pi)
-        ax = -ax
-        ay = -ay
-        az = -az
-    w[0] = theta * ax
-    w[1] = theta * ay
-    w[2] = theta * az
-    return theta
+        norm = -norm
+    f = theta / norm
+    return f * ax, f * ay, f * az
+
+
+@numba.njit
+def rotation_log(R, w):
+    """w = log(R)^vee (3,), the rotation vector of the 3x3 rotation R. Returns the angle."""
+    wx, wy, wz = _log_entries(R[0, 0], R[0, 1], R[0, 2], R[1, 0], R[1, 1], R[1, 2], R[2, 0], R[2, 1], R[2, 2])
+    w[0] = wx
+    w[1] = wy
+    w[2] = wz
+    return math.sqrt(wx * wx + wy * wy + wz * wz)
+
+
+@numba.njit(inline="always")
+def _dot3(A, i, B, j, transpose_a, transpose_b):
+    if transpose_a:
+        if transpose_b:
+            return A[0, i] * B[j, 0] + A[1, i] * B[j, 1] + A[2, i] * B[j, 2]
+        return A[0, i] * B[0, j] + A[1, i] * B[1, j] + A[2, i] * B[2, j]
+    return A[i, 0] * B[j, 0] + A[i, 1] * B[j, 1] + A[i, 2] * B[j, 2]
 
 
 @numba.njit
 def pose_residual(F, target, frame, J, e, weights, work):
     """Residual of a pose task. F, target: (4, 4) T_base_tool now and wanted; J: (6, n)
     geometric Jacobian, rotated in place into the error frame; e: (6,) out; weights: (6,)
-    (components with weight 0 do not count towards convergence); work: (3, 3) scratch.
+    (components with weight 0 do not count towards convergence); work: unused scratch.
 
     Returns (measure, position error, orientation error): the norms of the weighted-in
     position and rotation parts, and measure = max of the two."""
-    E = work
     if frame == 0:
-        for i in range(3):
-            e[i] = target[i, 3] - F[i, 3]
-            for j in range(3):
-                E[i, j] = (target[i, 0] * F[j, 0] + target[i, 1] * F[j, 1] + target[i, 2] * F[j, 2])
+        # E = R_target R^T, e_p = p_target - p (base frame)
+        dx = target[0, 3] - F[0, 3]
+        dy = target[1, 3] - F[1, 3]
+        dz = target[2, 3] - F[2, 3]
+        wx, wy, wz = _log_entries(
+            _dot3(target, 0, F, 0, False, False), _dot3(target, 0, F, 1, False, False),
+            _dot3(target, 0, F, 2, False, False), _dot3(target, 1, F, 0, False, False),
+            _dot3(target, 1, F, 1, False, False), _dot3(target, 1, F, 2, False, False),
+            _dot3(target, 2, F, 0, False, False), _dot3(target, 2, F, 1, False, False),
+            _dot3(target, 2, F, 2, False, False))
+        e[0] = dx
+        e[1] = dy
+        e[2] = dz
     else:
+        # E = R^T R_target, e_p = R^T (p_target - p) (tool frame); J rows rotated by R^T
+        px = target[0, 3] - F[0, 3]
+        py = target[1, 3] - F[1, 3]
+        pz = target[2, 3] - F[2, 3]
         for i in range(3):
-            e[i] = (F[0, i] * (target[0, 3] - F[0, 3]) + F[1, i] * (target[1, 3] - F[1, 3])
-                    + F[2, i] * (target[2, 3] - F[2, 3]))
-            for j in range(3):
-                E[i, j] = F[0, i] * target[0, j] + F[1, i] * target[1, j] + F[2, i] * target[2, j]
+            e[i] = F[0, i] * px + F[1, i] * py + F[2, i] * pz
+        wx, wy, wz = _log_entries(
+            _dot3(F, 0, target, 0, True, False), _dot3(F, 0, target, 1, True, False),
+            _dot3(F, 0, target, 2, True, False), _dot3(F, 1, target, 0, True, False),
+            _dot3(F, 1, target, 1, True, False), _dot3(F, 1, target, 2, True, False),
+            _dot3(F, 2, target, 0, True, False), _dot3(F, 2, target, 1, True, False),
+            _dot3(F, 2, target, 2, True, False))
         n = J.shape[1]
         for k in range(n):
             for base in (0, 3):
@@ -95,7 +120,9 @@ def pose_residual(F, target, frame, J, e, weights, work):
                 c = J[base + 2, k]
                 for i in range(3):
                     J[base + i, k] = F[0, i] * a + F[1, i] * b + F[2, i] * c
-    rotation_log(E, e[3:])
+    e[3] = wx
+    e[4] = wy
+    e[5] = wz
     pos = 0.0
     rot = 0.0
     for i in range(3):

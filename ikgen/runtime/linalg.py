@@ -6,11 +6,11 @@ import numba
 
 
 @numba.njit(inline="always")
-def cholesky_solve(A, b, x):
-    """Solve A x = b for symmetric positive definite A (n, n), destroying A's lower triangle.
+def cholesky_solve(A, b, x, n):
+    """Solve A x = b for the leading (n, n) block of a symmetric positive definite A,
+    destroying its lower triangle (n is passed so that a constant n unrolls the loops).
 
     Returns False when a pivot is not positive (A not SPD to working precision)."""
-    n = A.shape[0]
     for j in range(n):
         s = A[j, j]
         for k in range(j):
@@ -38,12 +38,11 @@ def cholesky_solve(A, b, x):
 
 
 @numba.njit(inline="always")
-def lu_solve(A, b, x, rel_pivot_tol):
-    """Solve A x = b for square A (n, n) by Gaussian elimination with partial pivoting.
+def lu_solve(A, b, x, n, rel_pivot_tol):
+    """Solve A x = b for the leading (n, n) block of A by Gaussian elimination with partial pivoting.
 
     A and b are destroyed. Returns False when a pivot is below ``rel_pivot_tol`` times the
     largest |A_ij| (singular to working precision): the caller reports it, nothing divides by 0."""
-    n = A.shape[0]
     scale = 0.0
     for i in range(n):
         for j in range(n):

@@ -26,6 +26,10 @@ NEWTON, DLS = 0, 1
 TWO_PI = 2.0 * math.pi
 _LAMBDA_MAX = 1e12   # relative damping beyond which a start is declared stuck
 _LAMBDA_MIN = 1e-15  # relative floor: keeps A SPD, small enough not to slow quadratic convergence
+# A start whose error fell by less than _STALL_DROP over the last _STALL_WINDOW iterations sits in
+# a local minimum (measured on UR5/Panda: such plateaus never recover); restart instead of waiting.
+_STALL_WINDOW = 4
+_STALL_DROP = 0.05
 
 
 @numba.njit(inline="always")
@@ -46,16 +50,16 @@ def wrap_angle(x):
 
 
 @numba.njit(inline="always")
-def _within(q, lower, upper, continuous):
-    for i in range(q.shape[0]):
+def _within(q, n, lower, upper, continuous):
+    for i in range(n):
         if not continuous[i] and (q[i] < lower[i] or q[i] > upper[i]):
             return False
     return True
 
 
 @numba.njit(inline="always")
-def _project(q, lower, upper, continuous, clamp):
-    for i in range(q.shape[0]):
+def _project(q, n, lower, upper, continuous, clamp):
+    for i in range(n):
         if continuous[i]:
             q[i] = wrap_angle(q[i])
         elif clamp:
@@ -65,17 +69,16 @@ def _project(q, lower, upper, continuous, clamp):
                 q[i] = upper[i]
 
 
-@numba.njit
-def _newton_step(J, e, weights, dq, A, b):
+@numba.njit(inline="always")
+def _newton_step(J, e, weights, dq, A, b, m, n):
     """dq solving (W J) dq = W e: exactly for square J (the lecture's J^-1), minimum-norm for
     wide J, least squares for tall J. False when singular to working precision."""
-    m, n = J.shape
     if m == n:
         for i in range(m):
             b[i] = weights[i] * e[i]
             for j in range(n):
                 A[i, j] = weights[i] * J[i, j]
-        return lu_solve(A[:m, :n], b[:m], dq, 1e-12)
+        return lu_solve(A, b, dq, m, 1e-12)
     if m < n:  # dq = J^T (J J^T)^-1 e
         for i in range(m):
             b[i] = weights[i] * e[i]
@@ -84,8 +87,8 @@ def _newton_step(J, e, weights, dq, A, b):
                 for k in range(n):
                     s += J[i, k] * J[j, k]
                 A[i, j] = weights[i] * weights[j] * s
-        y = b[m:2 * m]
-        if not lu_solve(A[:m, :m], b[:m], y, 1e-12):
+        y = b[m:]
+        if not lu_solve(A, b, y, m, 1e-12):
             return False
         for k in range(n):
             s = 0.0
@@ -103,11 +106,11 @@ def _newton_step(J, e, weights, dq, A, b):
             for k in range(m):
                 s += weights[k] * weights[k] * J[k, i] * J[k, j]
             A[i, j] = s
-    return lu_solve(A[:n, :n], b[:n], dq, 1e-12)
+    return lu_solve(A, b, dq, n, 1e-12)
 
 
 @numba.njit(inline="always")  # inlined into each generated entry point: the kernels become static calls
-def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, iparams,
+def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, params, iparams,
           F, J, q_out, info, hist):
     """Solve residual(fk(q)) = 0 from q0; see the module docstring for the packed arguments.
 
@@ -116,8 +119,6 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
     The answer written to q_out is the best iterate found (within limits when one was);
     status CONVERGED means its own FK matched the target within tol and it is within limits.
     """
-    n = q0.shape[0]
-    m = J.shape[0]
     tol = params[0]
     lambda0 = params[1]
     step_max = params[2]
@@ -135,6 +136,7 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
     best_q = np.empty(n)
     e = np.empty(m)
     g = np.empty(n)
+    jw = np.empty(n)
     A = np.empty((n, n))
     M = np.empty((k, k))
     b = np.empty(2 * k)
@@ -144,7 +146,7 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
 
     for i in range(n):
         q[i] = q0[i]
-    _project(q, lower, upper, continuous, method == DLS)
+    _project(q, n, lower, upper, continuous, method == DLS)
 
     total = 0
     restarts = 0
@@ -155,6 +157,7 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
     best_rot = np.inf
     best_within = False
     have_best = False
+    recent = np.empty(_STALL_WINDOW)
 
     while True:
         fkj(q, F, J)
@@ -172,7 +175,7 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
                     hist[rows, i] = q[i]
                 hist[rows, n] = err
                 rows += 1
-            within = _within(q, lower, upper, continuous)
+            within = _within(q, n, lower, upper, continuous)
             if (not have_best) or (within and not best_within) or (within == best_within and err < best):
                 have_best = True
                 best = err
@@ -188,13 +191,13 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
                 status = MAX_ITER
                 break
             if method == NEWTON:
-                if not _newton_step(J, e, weights, dq, M, b):
+                if not _newton_step(J, e, weights, dq, M, b, m, n):
                     status = SINGULAR
                     break
                 total += 1
                 for i in range(n):
                     q[i] += dq[i]
-                _project(q, lower, upper, continuous, False)
+                _project(q, n, lower, upper, continuous, False)
                 fkj(q, F, J)
                 err, pos, rot = residual(F, target, frame, J, e, weights, work)
                 continue
@@ -202,22 +205,27 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
             if attempt >= attempt_max:
                 status = STALLED
                 break
+            if attempt >= _STALL_WINDOW and err > (1.0 - _STALL_DROP) * recent[attempt % _STALL_WINDOW]:
+                status = STALLED
+                break
+            recent[attempt % _STALL_WINDOW] = err
             attempt += 1
             total += 1
             E = 0.0
-            for r in range(m):
-                e[r] *= weights[r]
-                E += e[r] * e[r]
             for i in range(n):
-                s = 0.0
-                for r in range(m):
-                    s += weights[r] * J[r, i] * e[r]
-                g[i] = s
+                g[i] = 0.0
                 for j in range(i + 1):
-                    s = 0.0
-                    for r in range(m):
-                        s += weights[r] * weights[r] * J[r, i] * J[r, j]
-                    A[i, j] = s
+                    A[i, j] = 0.0
+            for r in range(m):  # rows outermost: independent accumulators, no serial sums
+                wr = weights[r]
+                er = wr * e[r]
+                E += er * er
+                for i in range(n):
+                    jw[i] = wr * J[r, i]
+                for i in range(n):
+                    g[i] += jw[i] * er
+                    for j in range(i + 1):
+                        A[i, j] += jw[i] * jw[j]
             if lam < 0.0:
                 scale = 0.0
                 for i in range(n):
@@ -231,7 +239,7 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
                         M[i, j] = A[i, j]
                     M[i, i] += lam
                     b[i] = g[i]
-                if not cholesky_solve(M[:n, :n], b[:n], dq):
+                if not cholesky_solve(M, b, dq, n):
                     lam *= 10.0
                     continue
                 big = 0.0
@@ -240,7 +248,7 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
                 shrink = step_max / big if big > step_max else 1.0
                 for i in range(n):
                     qt[i] = q[i] + shrink * dq[i]
-                _project(qt, lower, upper, continuous, True)
+                _project(qt, n, lower, upper, continuous, True)
                 fkj(qt, F, J)
                 err_t, pos_t, rot_t = residual(F, target, frame, J, e, weights, work)
                 Et = 0.0
@@ -263,7 +271,7 @@ def solve(fkj, residual, lower, upper, continuous, target, q0, weights, params, 
         for i in range(n):
             u = _rand(rng)
             q[i] = lower[i] + u * (upper[i] - lower[i])
-        _project(q, lower, upper, continuous, method == DLS)
+        _project(q, n, lower, upper, continuous, method == DLS)
 
     if have_best:
         for i in range(n):

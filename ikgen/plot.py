@@ -50,14 +50,31 @@ def _figure(figsize):
     return fig
 
 
-def save(fig, path, dpi=100):
-    """Write ``fig`` (type from the suffix: .png, .svg, .pdf ...). Errors name the file."""
+def check_path(path, gif=False):
+    """Raise a one-line error now (before any long work) when ``path`` cannot be a picture."""
+    require()
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     path = os.fspath(path)
     suffix = os.path.splitext(path)[1].lower().lstrip(".")
-    supported = fig.canvas.get_supported_filetypes()
-    if suffix not in supported:
-        raise IkgenError(f"{path}: unsupported image type '.{suffix}'; use one of "
-                         f"{', '.join('.' + s for s in sorted(supported))}")
+    if gif:
+        if suffix != "gif":
+            raise IkgenError(f"{path}: animations are written as GIF; name the file *.gif")
+    else:
+        supported = FigureCanvasAgg.get_supported_filetypes()
+        if suffix not in supported:
+            raise IkgenError(f"{path}: unsupported image type '.{suffix}'; use one of "
+                             f"{', '.join('.' + s for s in sorted(supported))}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise IkgenError(f"{path}: cannot write: folder {folder} does not exist")
+    return path
+
+
+def save(fig, path, dpi=100):
+    """Write ``fig`` (type from the suffix: .png, .svg, .pdf ...). Errors name the file. -> path"""
+    path = check_path(path)
+    suffix = os.path.splitext(path)[1].lower().lstrip(".")
     try:
         fig.savefig(path, dpi=dpi, metadata=_metadata(suffix))
     except OSError as exc:
@@ -134,7 +151,9 @@ def _history(result):
 # -- drawing ----------------------------------------------------------------------------------------
 def _arm_axes(fig, spec, dim):
     if dim == 3:
-        return fig.add_subplot(spec, projection="3d")
+        ax = fig.add_subplot(spec, projection="3d")
+        ax.computed_zorder = False  # keep target and base on top, as in 2-D
+        return ax
     return fig.add_subplot(spec)
 
 
@@ -311,11 +330,8 @@ def workspace_figure(robot, n=2000, seed=0, progress=None):
 def animate(result, robot, target, path, fps=2, dpi=80):
     """Write a GIF of the run: frame i shows iterates 0..i (the lecture's ``hold on`` and
     ``pause``), so there is one frame per row of ``result.history``. -> path"""
-    path = os.fspath(path)
-    if not path.lower().endswith(".gif"):
-        raise IkgenError(f"{path}: animations are written as GIF; name the file *.gif")
+    path = check_path(path, gif=True)
     hist, errors = _history(result)
-    require()
     try:
         from matplotlib.animation import PillowWriter
         import PIL  # noqa: F401

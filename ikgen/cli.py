@@ -1,4 +1,4 @@
-"""ikgen's command line: build, solve, check. Errors: one line on stderr, exit code 2."""
+"""ikgen's command line: build, solve, check, plot, workspace. Errors: one line on stderr, exit code 2."""
 from __future__ import annotations
 
 import argparse
@@ -12,6 +12,8 @@ _EPILOG_MAIN = """examples:
   ikgen build robots/planar2r.yaml
   ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton
   ikgen check
+  ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton --plot newton.png
+  ikgen workspace robots/ur5.yaml --out ur5-workspace.png
 """
 _EPILOG_BUILD = """example:
   ikgen build robots/planar2r.yaml robots/ur5.yaml      # writes generated/planar2r.py, generated/ur5.py
@@ -23,14 +25,33 @@ _EPILOG_SOLVE = """targets:
                           --target X Y Z --quat-wxyz W X Y Z
                           --target X Y Z --rpy R P Y     roll-pitch-yaw (rad), R = Rz(Y) Ry(P) Rx(R)
                           --matrix M00 M01 ... M33       the 4x4 T_base_tool, row by row (16 numbers)
+pictures (need matplotlib: pip install 'ikgen[plot]'; written whether or not the solve converged):
+  --plot FIG.png        the arm at every iterate, the target (red star), the base (black square),
+                        next to the error per iteration on a log scale
+  --plot-error FIG.png  the error per iteration alone
+  --animate RUN.gif     one frame per iterate
 exit code: 0 converged, 1 not converged, 2 bad input.
 
 example (the lecture's 2R arm, target (1, 1), guess (pi/3, pi/3)):
   ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton --json
+  ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton --tol 1e-5 \\
+      --plot newton.png --animate newton.gif
 """
 _EPILOG_CHECK = """example:
   ikgen check                    # every file in robots/ against generated/
 exit code: 0 in sync, 1 stale (each stale file is named), 2 bad input.
+"""
+_EPILOG_PLOT = """draws one configuration: links, joints, the base (black square) and, with --target, the
+target (red star; pose robots: its position X Y Z). Needs matplotlib: pip install 'ikgen[plot]'.
+
+example (the lecture's 2R arm at its start guess, with the target (1, 1)):
+  ikgen plot robots/planar2r.yaml --q 1.0472 1.0472 --target 1 1 --out start.png
+"""
+_EPILOG_WORKSPACE = """scatters the tool position of random configurations drawn uniformly within the joint limits
+(planar arms: x-y; spatial arms: x-y, x-z and y-z projections). Needs matplotlib.
+
+example:
+  ikgen workspace robots/ur5.yaml --out ur5-workspace.png --samples 5000 --seed 1
 """
 
 
@@ -39,7 +60,7 @@ def _parser():
                                 "sympy -> numba kernels + a shared jitted Newton/DLS loop.",
                                 epilog=_EPILOG_MAIN, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--version", action="version", version=f"ikgen {ikgen.__version__}")
-    sub = p.add_subparsers(dest="command", metavar="{build,solve,check}")
+    sub = p.add_subparsers(dest="command", metavar="{build,solve,check,plot,workspace}")
 
     b = sub.add_parser("build", help="generate numba kernels for robot files", epilog=_EPILOG_BUILD,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -66,12 +87,34 @@ def _parser():
     s.add_argument("--base", metavar="LINK", help="URDF: base link")
     s.add_argument("--tip", metavar="LINK", help="URDF: tip link")
     s.add_argument("--json", action="store_true", help="print one JSON object")
+    s.add_argument("--plot", metavar="FIG", help="write the iterates + error figure (.png, .svg, .pdf)")
+    s.add_argument("--plot-error", metavar="FIG", help="write the error-per-iteration figure")
+    s.add_argument("--animate", metavar="GIF", help="write a GIF, one frame per iterate")
 
     c = sub.add_parser("check", help="fail when generated/ does not match robots/", epilog=_EPILOG_CHECK,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     c.add_argument("files", nargs="*", metavar="FILE", help="robot files (default: every file in robots/)")
     c.add_argument("--out", default="generated", metavar="DIR", help="generated folder (default: generated/)")
     c.add_argument("--rebuild", action="store_true", help="regenerate in memory and compare bytes (slower)")
+
+    pl = sub.add_parser("plot", help="draw one configuration", epilog=_EPILOG_PLOT,
+                        formatter_class=argparse.RawDescriptionHelpFormatter)
+    pl.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    pl.add_argument("--q", nargs="+", type=float, required=True, metavar="Q", help="joint values (rad or m)")
+    pl.add_argument("--target", nargs="+", type=float, metavar="V", help="also draw this target")
+    pl.add_argument("--out", required=True, metavar="FIG", help="output picture (.png, .svg, .pdf)")
+    pl.add_argument("--base", metavar="LINK", help="URDF: base link")
+    pl.add_argument("--tip", metavar="LINK", help="URDF: tip link")
+
+    w = sub.add_parser("workspace", help="scatter the reachable tool positions", epilog=_EPILOG_WORKSPACE,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    w.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    w.add_argument("--out", required=True, metavar="FIG", help="output picture (.png, .svg, .pdf)")
+    w.add_argument("--samples", type=int, default=2000, metavar="N", help="configurations to draw (default 2000)")
+    w.add_argument("--seed", type=int, default=0, help="seed of the sampling (default 0)")
+    w.add_argument("--base", metavar="LINK", help="URDF: base link")
+    w.add_argument("--tip", metavar="LINK", help="URDF: tip link")
+    w.add_argument("--quiet", action="store_true", help="no progress bar, print nothing on success")
     return p
 
 
@@ -105,7 +148,10 @@ def _target_from_args(robot, args):
 
 
 def _cmd_build(args):
-    results = ikgen.build(args.files, out_dir=args.out, base=args.base, tip=args.tip)
+    from ikgen.progress import Progress
+
+    with Progress("build", enabled=not args.quiet and len(args.files) > 1) as progress:
+        results = ikgen.build(args.files, out_dir=args.out, base=args.base, tip=args.tip, progress=progress)
     if not args.quiet:
         for r in results:
             print(f"{r.output}: {'written' if r.changed else 'up to date'} (from {r.source})")
@@ -113,12 +159,31 @@ def _cmd_build(args):
 
 
 def _cmd_solve(args):
+    pictures = args.plot or args.plot_error or args.animate
+    if pictures:
+        from ikgen import plot
+
+        plot.require()  # before the solve: a missing extra or a bad file name is a one-line error, not a lost run
+        for path in (args.plot, args.plot_error):
+            if path:
+                plot.check_path(path)
+        if args.animate:
+            plot.check_path(args.animate, gif=True)
     robot = ikgen.load(args.file, base=args.base, tip=args.tip)
     target = _target_from_args(robot, args)
     result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
-                      max_restarts=args.restarts, seed=args.seed)
+                      max_restarts=args.restarts, seed=args.seed, history=bool(pictures))
+    written = []
+    if args.plot:
+        written.append(plot.save(plot.solve_figure(result, robot, target, tol=args.tol), args.plot))
+    if args.plot_error:
+        written.append(plot.save(plot.error_figure(result, tol=args.tol), args.plot_error))
+    if args.animate:
+        written.append(plot.animate(result, robot, target, args.animate))
     if args.json:
         data = result.to_dict()
+        data.pop("history", None)  # the JSON stays what it was without pictures
+        data.pop("history_error", None)
         data["joint_names"] = list(robot.joint_names)
         print(json.dumps(data))
     else:
@@ -126,7 +191,38 @@ def _cmd_solve(args):
               f"{result.restarts} restart(s); error {result.error:.3g}")
         for name, value in zip(robot.joint_names, result.q):
             print(f"  {name} = {value:.12g}")
+        for path in written:
+            print(f"wrote {path}")
     return 0 if result.converged else 1
+
+
+def _cmd_plot(args):
+    from ikgen import plot
+
+    plot.check_path(args.out)
+    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    if len(args.q) != robot.dof:
+        raise ikgen.SolverInputError(f"--q: robot '{robot.name}' has {robot.dof} joints {robot.joint_names}, "
+                                     f"found {len(args.q)} values")
+    plot.save(plot.configuration_figure(robot, args.q, target=args.target), args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _cmd_workspace(args):
+    from ikgen import plot
+    from ikgen.progress import Progress
+
+    plot.check_path(args.out)
+    if args.samples < 1:
+        raise ikgen.SolverInputError(f"--samples: expected a positive integer, found {args.samples}")
+    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    with Progress("sampling", enabled=not args.quiet) as progress:
+        fig = plot.workspace_figure(robot, n=args.samples, seed=args.seed, progress=progress)
+    plot.save(fig, args.out)
+    if not args.quiet:
+        print(f"wrote {args.out} ({args.samples} configurations of {robot.name})")
+    return 0
 
 
 def _cmd_check(args):
@@ -148,7 +244,9 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
-        return {"build": _cmd_build, "solve": _cmd_solve, "check": _cmd_check}[args.command](args)
+        commands = {"build": _cmd_build, "solve": _cmd_solve, "check": _cmd_check, "plot": _cmd_plot,
+                    "workspace": _cmd_workspace}
+        return commands[args.command](args)
     except IkgenError as exc:
         print(f"ikgen: error: {exc}", file=sys.stderr)
         return 2

@@ -162,7 +162,7 @@ class Robot:
                        np.where(self.continuous, np.inf, self.upper))
 
     def ik(self, target, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
-           weights=None, frame="base", history=False, damping=1e-3, step_max=1.0,
+           weights=None, frame="base", history=False, damping=0.1, step_max=3.0,
            attempt_iter=50) -> IKResult:
         """Solve fk(q) = target.
 
@@ -193,7 +193,7 @@ class Robot:
         iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter],
                            dtype=np.int64)
         q_out = np.empty(self.dof)
-        info = np.empty(7)
+        info = np.empty(8)
         rows = max_iter + max_restarts + 1 if history else 0
         hist = np.empty((rows, self.dof + 1))
         self.module.solve_into(target_arr, q0_arr, w, params, iparams, q_out, info, hist)

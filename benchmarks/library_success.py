@@ -1,0 +1,63 @@
+"""IK success rate and iterations for every robot in robots/, checked independently of the solver.
+
+Per robot: N problems, target = FK of a configuration drawn uniformly within the joint limits,
+start q0 = a second independent draw; robot.ik(target, q0=q0, tol=1e-10) with the solver's other
+defaults. Success: from FK of the answer, position error < 1e-9 m (max |e_i| for vector tasks),
+rotation angle |log(R_target^T R)| < 1e-9 rad, and the answer within the joint limits.
+
+    PYTHONPATH=. python benchmarks/library_success.py [N] [robot ...]
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ikgen import api
+from ikgen.runtime.lie import rotation_error
+
+ROOT = Path(__file__).resolve().parents[1]
+TOL = 1e-9
+
+
+def measure(robot, n, seed=0):
+    rng = np.random.default_rng(seed)
+    ok, iters, restarts, statuses = 0, [], [], {}
+    for k in range(n):
+        target = robot.fk(robot.random_q(rng))
+        q0 = robot.random_q(rng)
+        res = robot.ik(target, q0=q0, tol=1e-10, seed=k)
+        F = robot.fk(res.q)
+        if robot.task == "pose":
+            pos = np.linalg.norm(F[:3, 3] - target[:3, 3])
+            rot = rotation_error(target[:3, :3], F[:3, :3])
+        else:
+            pos, rot = np.max(np.abs(F - target)), 0.0
+        good = pos < TOL and rot < TOL and robot.within_limits(res.q)
+        ok += good
+        iters.append(res.iterations)
+        restarts.append(res.restarts)
+        statuses[res.status] = statuses.get(res.status, 0) + 1
+    return ok / n, float(np.mean(iters)), float(np.median(iters)), float(np.mean(restarts)), statuses
+
+
+def main(argv):
+    n = int(argv[0]) if argv else 200
+    names = set(argv[1:])
+    print(f"| robot | dof | task | success % (N={n}) | mean iterations | median iterations | mean restarts | statuses |")
+    print("|---|---:|---|---:|---:|---:|---:|---|")
+    for path in sorted((ROOT / "robots").glob("*.yaml")):
+        name = yaml.safe_load(path.read_text())["name"]
+        if names and name not in names:
+            continue
+        robot = api.import_generated(ROOT / "generated" / f"{name}.py").robot
+        robot.ik(robot.fk(robot.random_q(np.random.default_rng(99))))  # compile outside the count
+        rate, mean_it, med_it, mean_rs, statuses = measure(robot, n)
+        print(f"| {name} | {robot.dof} | {robot.task} | {100 * rate:.1f} | {mean_it:.1f} | {med_it:.0f} | "
+              f"{mean_rs:.2f} | {statuses} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -301,7 +301,7 @@ def dh_chains(draw):
     return doc
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(doc=dh_chains(), seed=st.integers(0, 2**31 - 1))
 def test_random_dh_chain_generated_fk_matches_numpy(doc, seed):
     with tempfile.TemporaryDirectory(prefix="ikgen-robots-") as tmp:
@@ -309,12 +309,17 @@ def test_random_dh_chain_generated_fk_matches_numpy(doc, seed):
         with open(src, "w", encoding="utf-8") as fh:
             yaml.safe_dump(doc, fh)
         [result] = api.build([src], out_dir=os.path.join(tmp, "generated"))
-        robot = api.import_generated(result.output).robot
+        module = api.import_generated(result.output)
         ref = ReferenceChain(doc)
         rng = np.random.default_rng(seed)
+        # the generated kernel's Python body (numba's py_func): a numba compile per random chain
+        # would cost ~1 s each; the compiled kernels of the library robots are tested above
+        fk = module.fk.py_func
+        out = np.empty((4, 4) if module.TASK == "pose" else (module.TASK_DIM,))
         for _ in range(3):
             q = ref.random_q(rng)
-            np.testing.assert_allclose(robot.fk(q), ref.fk(q), rtol=0, atol=1e-11)
+            fk(q, out)
+            np.testing.assert_allclose(out, ref.fk(q), rtol=0, atol=1e-11)
 
 
 # -- (e) IK round trips -----------------------------------------------------------------------------

@@ -100,6 +100,21 @@ def solve_into(target, q0, weights, params, iparams, q_out, info, hist):
                 F, J, q_out, info, hist)
 
 
+@numba.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
+def solve_batch_into(targets, q0s, weights, params, iparams, q_out, info_out):
+    """Many solves across the machine's cores (numba prange). targets: (N, $target_shape_doc);
+    q0s, q_out: (N, $dof); info_out: (N, 8). Problem i seeds its restarts with iparams[3] + i,
+    so the answers do not depend on the number of threads."""
+    for i in numba.prange(q0s.shape[0]):
+        ip = iparams.copy()
+        ip[3] = iparams[3] + i
+        F = np.empty($value_shape)
+        J = np.empty(($task_dim, $dof))
+        hist = np.empty((0, $dof + 1))
+        _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, targets[i], q0s[i],
+                    weights, params, ip, F, J, q_out[i], info_out[i], hist)
+
+
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).
 robot = _solver.Robot(sys.modules[__name__])
 ik = robot.ik
@@ -157,6 +172,7 @@ def render_module(spec, model, source_label: str) -> str:
         kernels="\n\n".join(_kernel_source(k) for k in kernels),
         target_doc="(4, 4) T_base_tool" if spec.task == "pose" else f"({spec.task_dim},)",
         value_shape="(4, 4)" if spec.task == "pose" else f"({spec.task_dim},)",
+        target_shape_doc="4, 4" if spec.task == "pose" else f"{spec.task_dim}",
         residual="_lie.pose_residual" if spec.task == "pose" else "_lie.vector_residual",
     )
     header = "\n".join([

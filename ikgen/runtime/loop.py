@@ -3,7 +3,8 @@ end. Generated modules call :func:`solve` from their own cached entry point with
 ``fk_jacobian`` kernel and the residual of their task, so one loop serves every robot.
 
 Packed arguments (few arguments keep the Python -> numba call cheap):
-    params  float64[3]: tol, lambda0 (initial damping, relative to max diag(J^T W J)), step_max (rad or m)
+    params  float64[4]: tol, lambda0 (initial damping, relative to max diag(J^T W J)), step_max (rad or m),
+                        timeout (s of wall time for restarts; 0 = no limit; checked before each restart)
     iparams int64[6]:   method (0 newton, 1 dls), max_iter (total over restarts), max_restarts,
                         seed, frame (0 base, 1 tool; pose tasks), attempt_iter (dls: iterations per start)
     info    float64[8]: out: status, iterations, restarts, error, position error, orientation error,
@@ -14,14 +15,15 @@ Packed arguments (few arguments keep the Python -> numba call cheap):
 from __future__ import annotations
 
 import math
+import time
 
 import numba
 import numpy as np
 
 from ikgen.runtime.linalg import cholesky_solve, lu_solve
 
-CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE = 0, 1, 2, 3, 4, 5
-STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite")
+CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE, TIMEOUT = 0, 1, 2, 3, 4, 5, 6
+STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite", "timeout")
 NEWTON, DLS = 0, 1
 TWO_PI = 2.0 * math.pi
 _LAMBDA_MAX = 1e12   # relative damping beyond which a start is declared stuck
@@ -31,6 +33,14 @@ _LAMBDA_MIN = 1e-15  # relative floor: keeps A SPD, small enough not to slow qua
 # Scanned on 1000 UR5 problems: (3, 10%) needs 18 iterations on average, (4, 5%) 20, (6, 2%) 24.
 _STALL_WINDOW = 3
 _STALL_DROP = 0.1
+
+
+@numba.njit
+def _clock():
+    """Wall time (s). Leaves nopython mode, so it is only called between starts."""
+    with numba.objmode(t="float64"):
+        t = time.perf_counter()
+    return t
 
 
 @numba.njit(inline="always")
@@ -123,6 +133,8 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
     tol = params[0]
     lambda0 = params[1]
     step_max = params[2]
+    timeout = params[3] if params.shape[0] > 3 else 0.0
+    t_start = _clock() if timeout > 0.0 else 0.0
     evals = 0
     method = iparams[0]
     max_iter = iparams[1]
@@ -269,6 +281,9 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
                 status = STALLED
                 break
         if status == CONVERGED or total >= max_iter or restarts >= max_restarts:
+            break
+        if timeout > 0.0 and _clock() - t_start > timeout:
+            status = TIMEOUT
             break
         restarts += 1
         for i in range(n):

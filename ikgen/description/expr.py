@@ -24,7 +24,8 @@ CONSTANTS = ("pi",)
 MAX_LENGTH = 2000      # characters; a robot's longest real expression is a few hundred
 MAX_NODES = 400        # AST nodes
 MAX_DEPTH = 40         # nesting of operations
-MAX_EXPONENT = 16      # |p| in x**p; p must be a number (x**1e9 would blow up sympy)
+MAX_EXPONENT = 16      # |p| in x**p; p must be a number (x**1e9 would blow up sympy); also bounds the
+                       # product of nested exponents, so (x**16)**16 is refused like x**256
 MAX_MAGNITUDE = 1e12   # |literal|
 
 _BINOPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
@@ -50,11 +51,16 @@ class Builder:
         return None
 
 
-def parse_expression(text, allowed_names, builder: Builder | None = None):
+#: What an unknown name is said to be instead, by default (expressions over joints).
+NAMES_HINT = "a joint variable, a parameter or pi"
+
+
+def parse_expression(text, allowed_names, builder: Builder | None = None, names_hint=NAMES_HINT):
     """Check ``text`` against the grammar and build it with ``builder``.
 
-    ``allowed_names``: symbols the expression may use besides ``pi``. Raises
-    :class:`ExpressionError` with a one-line reason (no file; the caller adds where).
+    ``allowed_names``: symbols the expression may use besides ``pi``; ``names_hint`` says what
+    they are in the error for an unknown name. Raises :class:`ExpressionError` with a one-line
+    reason (no file; the caller adds where).
     """
     builder = builder or Builder()
     if isinstance(text, bool):
@@ -76,8 +82,18 @@ def parse_expression(text, allowed_names, builder: Builder | None = None):
     count = sum(1 for _ in ast.walk(tree))
     if count > MAX_NODES:
         raise ExpressionError(f"expression has {count} parts; at most {MAX_NODES} are allowed")
-    allowed = set(allowed_names)
-    return _walk(tree.body, allowed, builder, 0, text)
+    ctx = _Context(set(allowed_names), builder, text, names_hint)
+    return _walk(tree.body, ctx, 0, 1.0)
+
+
+class _Context:
+    __slots__ = ("allowed", "builder", "text", "names_hint")
+
+    def __init__(self, allowed, builder, text, names_hint):
+        self.allowed = allowed
+        self.builder = builder
+        self.text = text
+        self.names_hint = names_hint
 
 
 def _number(value, text, builder):
@@ -88,7 +104,9 @@ def _number(value, text, builder):
     return builder.number(value, text)
 
 
-def _walk(node, allowed, builder, depth, text):
+def _walk(node, ctx, depth, power):
+    """``power``: product of the exponents this node sits under (bounds (x**16)**16)."""
+    text, allowed, builder = ctx.text, ctx.allowed, ctx.builder
     if depth > MAX_DEPTH:
         raise ExpressionError(f"expression {text!r} is nested more than {MAX_DEPTH} levels deep")
     if isinstance(node, ast.Constant):
@@ -104,11 +122,12 @@ def _walk(node, allowed, builder, depth, text):
         from ikgen.errors import did_you_mean
 
         raise ExpressionError(
-            f"unknown name '{node.id}' in {text!r}; expected a joint variable, a parameter or pi"
+            f"unknown name '{node.id}' in {text!r}; expected {ctx.names_hint}"
             + did_you_mean(node.id, sorted(allowed) + list(CONSTANTS))
         )
     if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
         op = _BINOPS[type(node.op)]
+        base_power = power
         if op == "**":
             exponent = node.right
             sign = 1
@@ -121,24 +140,37 @@ def _walk(node, allowed, builder, depth, text):
             if abs(exponent.value) > MAX_EXPONENT:
                 raise ExpressionError(
                     f"exponent {sign * exponent.value} is too large (at most {MAX_EXPONENT}) in {text!r}")
-        left = _walk(node.left, allowed, builder, depth + 1, text)
-        right = _walk(node.right, allowed, builder, depth + 1, text)
+            base_power = power * max(1.0, abs(float(exponent.value)))
+            if base_power > MAX_EXPONENT:
+                raise ExpressionError(
+                    f"nested exponents multiply to {base_power:g} (at most {MAX_EXPONENT}) in {text!r}")
+        left = _walk(node.left, ctx, depth + 1, base_power)
+        right = _walk(node.right, ctx, depth + 1, power)
         return builder.binop(op, left, right)
     if isinstance(node, ast.UnaryOp) and type(node.op) in _UNOPS:
-        return builder.unop(_UNOPS[type(node.op)], _walk(node.operand, allowed, builder, depth + 1, text))
+        return builder.unop(_UNOPS[type(node.op)], _walk(node.operand, ctx, depth + 1, power))
     if isinstance(node, ast.Call):
         if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
-            what = node.func.id if isinstance(node.func, ast.Name) else ast.dump(node.func)[:40]
+            what = node.func.id if isinstance(node.func, ast.Name) else _snippet(node.func)
             raise ExpressionError(
                 f"call of '{what}' is not allowed in {text!r}; allowed functions: {', '.join(FUNCTIONS)}")
         if node.keywords or len(node.args) != FUNCTIONS[node.func.id]:
             raise ExpressionError(
                 f"{node.func.id} takes {FUNCTIONS[node.func.id]} argument(s) in {text!r}")
-        args = [_walk(a, allowed, builder, depth + 1, text) for a in node.args]
+        args = [_walk(a, ctx, depth + 1, power) for a in node.args]
         return builder.call(node.func.id, args)
     kind = type(node).__name__
     raise ExpressionError(f"{kind} is not allowed in {text!r}; use numbers, names, + - * / ** and "
                           f"the functions {', '.join(FUNCTIONS)}")
+
+
+def _snippet(node, limit=40):
+    """Short source text of an AST node for messages (never an ast.dump)."""
+    try:
+        out = ast.unparse(node)
+    except Exception:  # noqa: BLE001 - only for the message
+        out = type(node).__name__
+    return out if len(out) <= limit else out[:limit - 3] + "..."
 
 
 class _FloatBuilder(Builder):
@@ -174,15 +206,68 @@ class _FloatBuilder(Builder):
         return -operand if op == "-" else operand
 
 
+CONSTANT_HINT = "a number, a parameter or pi (joint variables are not allowed here)"
+
+
 def evaluate(text, values=None) -> float:
     """The float value of a constant expression such as ``-2*pi/3`` (names from ``values``)."""
     values = values or {}
     try:
-        result = parse_expression(text, values.keys(), _FloatBuilder(values))
+        result = parse_expression(text, values.keys(), _FloatBuilder(values), names_hint=CONSTANT_HINT)
     except (ZeroDivisionError, OverflowError, ValueError) as exc:
         if isinstance(exc, ExpressionError):
             raise
-        raise ExpressionError(f"cannot evaluate {text!r}: {exc}") from None
+        raise ExpressionError(f"cannot evaluate {text!r}: {_math_reason(exc)}") from None
     if isinstance(result, complex) or not math.isfinite(result):
         raise ExpressionError(f"{text!r} does not evaluate to a finite real number")
     return float(result)
+
+
+def _math_reason(exc):
+    if isinstance(exc, ZeroDivisionError):
+        return "division by zero"
+    if isinstance(exc, OverflowError):
+        return "the result is too large"
+    return "outside the domain of a function (sqrt or log of a negative number, asin/acos beyond 1?)"
+
+
+class _ConstantFolder(_FloatBuilder):
+    """Evaluates every constant part of an expression (None for parts that depend on a joint)."""
+
+    def name(self, name):
+        if name == "pi" or name in self.values:
+            return super().name(name)
+        return None
+
+    def _checked(self, result):
+        if isinstance(result, complex) or math.isnan(result):
+            raise ValueError("not a real number")
+        if math.isinf(result):
+            raise OverflowError("too large")
+        return result
+
+    def call(self, func, args):
+        return None if any(a is None for a in args) else self._checked(super().call(func, args))
+
+    def binop(self, op, left, right):
+        if op == "/" and right is not None and right == 0:
+            raise ZeroDivisionError
+        if left is None or right is None:
+            return None
+        return self._checked(super().binop(op, left, right))
+
+    def unop(self, op, operand):
+        return None if operand is None else super().unop(op, operand)
+
+
+def check_constants(text, names, values) -> None:
+    """Raise ExpressionError when a constant part of ``text`` (numbers, parameters, pi) has no
+    finite real value, e.g. ``1/0``, ``log(0)``, ``x/0`` or ``sqrt(-1)*x``: sympy would turn it
+    into nan or zoo and the generated kernels would compute NaN for every q."""
+    folder = _ConstantFolder(values)
+    try:
+        parse_expression(text, set(names) | set(values), folder)
+    except (ZeroDivisionError, OverflowError, ValueError) as exc:
+        if isinstance(exc, ExpressionError):
+            raise
+        raise ExpressionError(f"{text!r} has a constant part with no finite value: {_math_reason(exc)}") from None

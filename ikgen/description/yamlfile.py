@@ -17,7 +17,12 @@ from ikgen.description import expr as expr_mod
 from ikgen.description.spec import JOINT_TYPES, DHLink, Joint, RobotSpec, Transform
 from ikgen.errors import DescriptionError, ExpressionError, did_you_mean
 
-MAX_FILE_BYTES = 2_000_000  # a robot file is a few kB; refuse megabytes before parsing them
+MAX_FILE_BYTES = 256_000  # a robot file is a few kB; refuse more before parsing (pure-Python YAML: ~10 s/MB)
+MAX_VALUES = 20_000       # YAML values after expanding aliases (a "billion laughs" file expands to 10^9)
+MAX_NAME = 64             # characters in a robot, joint, parameter or task-coordinate name
+MAX_JOINTS = 64           # a serial arm; sympy's cost grows fast with the chain length
+MAX_ENTRIES = 64          # fk task coordinates, points
+MAX_LENGTH_M = 1e3        # |DH a|, |DH d|, base/tool offsets, prismatic limits: more than 1 km is a typo
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 #: Names the generated code uses itself; a joint or parameter may not shadow them.
 RESERVED_NAMES = {"q", "math", "numba", "np", "pi", "out", "T_out", "J_out", "mu_out", "P_out"} | set(
@@ -40,6 +45,7 @@ class Doc:
 
     def __init__(self, source):
         self.source = source
+        self.values_left = MAX_VALUES  # budget of converted YAML values (aliases count every time)
 
     def error(self, field, message, node=None):
         line = node.line if isinstance(node, Located) else node
@@ -76,6 +82,8 @@ class Doc:
 
     def identifier(self, node, field):
         name = self.string(node, field)
+        if len(name) > MAX_NAME:
+            raise self.error(field, f"name is {len(name)} characters long; at most {MAX_NAME} are allowed", node)
         if not _IDENT.match(name) or keyword.iskeyword(name):
             raise self.error(field, f"'{name}' is not a valid name; use letters, digits and _ "
                              "(not starting with a digit, not a Python keyword)", node)
@@ -95,8 +103,9 @@ class Doc:
         except ExpressionError as exc:
             raise self.error(field, str(exc), node) from None
 
-    def expression(self, node, field, names):
-        """A checked expression (kept as text or number) over ``names``."""
+    def expression(self, node, field, names, values=None):
+        """A checked expression (kept as text or number) over ``names``; its constant parts
+        (numbers, parameters from ``values``, pi) must have finite values."""
         value = node.value
         if isinstance(value, bool) or not isinstance(value, (int, float, str)):
             raise self.error(field, f"expected a number or an expression, found {_kind(value)}", node)
@@ -104,6 +113,7 @@ class Doc:
             raise self.error(field, f"expected a finite number, found {value}", node)
         try:
             expr_mod.parse_expression(value, names)
+            expr_mod.check_constants(value, names, values or {})
         except ExpressionError as exc:
             raise self.error(field, str(exc), node) from None
         return value.strip() if isinstance(value, str) else value
@@ -123,6 +133,10 @@ def _kind(value):
 def _convert(node, doc, path="", depth=0):
     """YAML node -> Located tree; mappings become {key: (key_line, Located)}."""
     line = node.start_mark.line + 1
+    doc.values_left -= 1
+    if doc.values_left < 0:
+        raise doc.error(path, f"file holds more than {MAX_VALUES} values once YAML aliases (*name) are "
+                        "expanded; a robot file needs far fewer (write the values out, or use fewer aliases)", line)
     if depth > 50:
         raise doc.error(path, "nesting is too deep (more than 50 levels)", line)
     if isinstance(node, yaml.MappingNode):
@@ -142,15 +156,22 @@ def _convert(node, doc, path="", depth=0):
         raise doc.error(path, f"tag {node.tag} is not allowed in a robot file", line)
     value = yaml.SafeLoader.construct_scalar(_SCALAR_LOADER, node)
     tag = node.tag
-    if tag.endswith(":int"):
-        value = _SCALAR_LOADER.construct_yaml_int(node)
-    elif tag.endswith(":float"):
-        value = _SCALAR_LOADER.construct_yaml_float(node)
-    elif tag.endswith(":bool"):
-        value = _SCALAR_LOADER.construct_yaml_bool(node)
-    elif tag.endswith(":null"):
-        value = None
+    try:
+        if tag.endswith(":int"):
+            value = _SCALAR_LOADER.construct_yaml_int(node)
+        elif tag.endswith(":float"):
+            value = _SCALAR_LOADER.construct_yaml_float(node)
+        elif tag.endswith(":bool"):
+            value = _SCALAR_LOADER.construct_yaml_bool(node)
+        elif tag.endswith(":null"):
+            value = None
+    except ValueError:  # e.g. an integer of more than 4300 digits
+        raise doc.error(path, f"cannot read the number {_clip(node.value)}", line) from None
     return Located(value, line)
+
+
+def _clip(text, limit=40):
+    return repr(text if len(text) <= limit else text[:limit - 3] + "...")
 
 
 _SCALAR_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null")}
@@ -161,13 +182,18 @@ def read_text(path) -> tuple[str, str]:
     """(source name, text) with size and encoding checks."""
     source = os.path.relpath(path) if os.path.isabs(path) and not os.path.relpath(path).startswith("..") \
         else str(path)
+    if not all(ch.isprintable() for ch in str(path)):
+        # the path is printed into comments of the generated module: a newline there would
+        # turn the rest of the file name into code
+        raise DescriptionError(repr(str(path)), "", "file name contains a control character (newline, tab...); "
+                               "rename the file")
     try:
         size = os.path.getsize(path)
     except OSError as exc:
         raise DescriptionError(source, "", f"cannot read file: {exc.strerror}") from None
     if size > MAX_FILE_BYTES:
         raise DescriptionError(source, "", f"file is {size} bytes; robot files larger than "
-                               f"{MAX_FILE_BYTES} bytes are refused")
+                               f"{MAX_FILE_BYTES} bytes are refused (a robot file is a few kB)")
     try:
         with open(path, "rb") as fh:
             data = fh.read()
@@ -185,11 +211,20 @@ def parse_yaml_text(text, source):
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise DescriptionError(source, "", f"malformed YAML: {problem}", mark.line + 1 if mark else None) from None
+        line = mark.line + 1 if mark else None
+        if isinstance(exc, yaml.reader.ReaderError):  # a forbidden character: no mark, only its offset
+            line = text.count("\n", 0, exc.position) + 1
+            code = exc.character if isinstance(exc.character, int) else ord(exc.character)
+            problem = f"control character U+{code:04X} is not allowed in YAML text"
+        raise DescriptionError(source, "", f"malformed YAML: {problem}", line) from None
     except RecursionError:
         raise DescriptionError(source, "", "malformed YAML: nesting is too deep") from None
-    if len(nodes) != 1 or nodes[0] is None:
-        raise DescriptionError(source, "", "expected exactly one YAML document holding a mapping")
+    if not nodes or nodes[0] is None:
+        raise DescriptionError(source, "", "file is empty; expected a YAML mapping with name, joints and "
+                               "fk (FK-expression form) or convention (DH form)")
+    if len(nodes) > 1:
+        raise DescriptionError(source, "", f"found {len(nodes)} YAML documents (separated by '---'); "
+                               "a robot file holds exactly one", nodes[1].start_mark.line + 1)
     return doc, _convert(nodes[0], doc)
 
 
@@ -214,6 +249,9 @@ def load_yaml_robot(path, urdf_loader=None) -> RobotSpec:
 # -- shared pieces ------------------------------------------------------------------------------
 def _name_and_description(doc, top):
     name = doc.identifier(top["name"], "name")
+    if name.startswith("_"):
+        # the module is written to <out>/<name>.py: '__init__' would replace the package's own file
+        raise doc.error("name", f"'{name}' starts with '_'; a robot name must start with a letter", top["name"])
     description = doc.string(top["description"], "description") if "description" in top else ""
     return name, description
 
@@ -236,6 +274,13 @@ def _limits(doc, node, field, joint_type, values):
     items = doc.sequence(node, field, length=2)
     lower = doc.number(items[0], f"{field}[0]", values)
     upper = doc.number(items[1], f"{field}[1]", values)
+    for i, value in enumerate((lower, upper)):
+        if joint_type == "prismatic" and abs(value) > MAX_LENGTH_M:
+            raise doc.error(f"{field}[{i}]", f"prismatic limit {value:g} m is implausible (more than 1 km); "
+                            "limits are in metres", items[i])
+        if joint_type != "prismatic" and abs(value) > 4 * math.pi + 1e-9:
+            raise doc.error(f"{field}[{i}]", f"revolute limit {value:g} rad is beyond +-4*pi; limits are in "
+                            "radians (write -pi/2, not -90)", items[i])
     if not lower < upper:
         raise doc.error(field, f"lower limit {lower:g} must be less than upper limit {upper:g}", node)
     if joint_type != "prismatic" and upper - lower > 4 * math.pi + 1e-9:
@@ -274,6 +319,13 @@ def _joint(doc, node, field, values, extra=(), require_limits=False):
     return Joint(name, "revolute", -math.pi, math.pi, True), fields
 
 
+def _joint_list(doc, node):
+    items = doc.sequence(node, "joints", min_len=1)
+    if len(items) > MAX_JOINTS:
+        raise doc.error("joints", f"{len(items)} joints; at most {MAX_JOINTS} are supported", node)
+    return items
+
+
 def _check_unique(doc, joints, nodes, field):
     seen = {}
     for i, (joint, node) in enumerate(zip(joints, nodes)):
@@ -283,13 +335,17 @@ def _check_unique(doc, joints, nodes, field):
         seen[joint.name] = i
 
 
-def _transform(doc, node, field, names):
+def _transform(doc, node, field, names, values=None):
     fields = doc.mapping(node, field, optional=("xyz", "rpy"))
     out = {}
     for key in ("xyz", "rpy"):
         if key in fields:
             items = doc.sequence(fields[key], f"{field}.{key}", length=3)
-            out[key] = tuple(doc.expression(v, f"{field}.{key}[{i}]", names) for i, v in enumerate(items))
+            out[key] = tuple(doc.expression(v, f"{field}.{key}[{i}]", names, values) for i, v in enumerate(items))
+            for i, v in enumerate(items):
+                numeric = doc.number(v, f"{field}.{key}[{i}]", values)
+                if key == "xyz" and abs(numeric) > MAX_LENGTH_M:
+                    raise doc.error(f"{field}.xyz[{i}]", f"offset {numeric:g} m is implausible (more than 1 km)", v)
     return Transform(**out)
 
 
@@ -298,7 +354,7 @@ def _fk_form(doc, root):
     top = doc.mapping(root, "", required=("name", "joints", "fk"), optional=("parameters", "description", "points"))
     name, description = _name_and_description(doc, top)
     values = _parameters(doc, top)
-    joint_nodes = doc.sequence(top["joints"], "joints", min_len=1)
+    joint_nodes = _joint_list(doc, top["joints"])
     joints = tuple(_joint(doc, n, f"joints[{i}]", values)[0] for i, n in enumerate(joint_nodes))
     _check_unique(doc, joints, joint_nodes, "joints")
     for i, joint in enumerate(joints):
@@ -308,23 +364,28 @@ def _fk_form(doc, root):
     fk_node = top["fk"]
     if not isinstance(fk_node.value, dict) or not fk_node.value:
         raise doc.error("fk", "expected a mapping of task coordinate: expression, with at least one entry", fk_node)
+    if len(fk_node.value) > MAX_ENTRIES:
+        raise doc.error("fk", f"{len(fk_node.value)} task coordinates; at most {MAX_ENTRIES} are supported", fk_node)
     fk = []
     for key, (key_line, value) in fk_node.value.items():
         field = f"fk.{key}"
         doc.identifier(Located(key, key_line), field)
-        fk.append((key, doc.expression(value, field, names)))
+        fk.append((key, doc.expression(value, field, names, values)))
     points = []
     if "points" in top:
         pnode = top["points"]
         if not isinstance(pnode.value, dict):
             raise doc.error("points", "expected a mapping of point name: [expression, ...]", pnode)
+        if len(pnode.value) > MAX_ENTRIES:
+            raise doc.error("points", f"{len(pnode.value)} points; at most {MAX_ENTRIES} are supported", pnode)
         for key, (key_line, value) in pnode.value.items():
             field = f"points.{key}"
             doc.identifier(Located(key, key_line), field)
             items = doc.sequence(value, field, min_len=2)
             if len(items) > 3:
                 raise doc.error(field, f"expected 2 or 3 coordinates, found {len(items)}", value)
-            points.append((key, tuple(doc.expression(v, f"{field}[{i}]", names) for i, v in enumerate(items))))
+            points.append((key, tuple(doc.expression(v, f"{field}[{i}]", names, values)
+                                      for i, v in enumerate(items))))
         dims = {len(p) for _, p in points}
         if len(dims) > 1:
             raise doc.error("points", "all points must have the same number of coordinates", pnode)
@@ -353,26 +414,27 @@ def _dh_form(doc, root):
                             "expected one of: pose, position", top["task"])
     values = _parameters(doc, top)
     names = set(values)
-    joint_nodes = doc.sequence(top["joints"], "joints", min_len=1)
+    joint_nodes = _joint_list(doc, top["joints"])
     joints, chain = [], []
     for i, node in enumerate(joint_nodes):
         field = f"joints[{i}]"
         joint, fields = _joint(doc, node, field, values, extra=DH_FIELDS, require_limits=True)
         if joint.name in values:
             raise doc.error(f"{field}.name", f"'{joint.name}' is also a parameter name", node)
-        dh = {k: doc.expression(fields[k], f"{field}.{k}", names) for k in DH_FIELDS}
+        dh = {k: doc.expression(fields[k], f"{field}.{k}", names, values) for k in DH_FIELDS}
         for k in ("a", "alpha", "d", "theta"):
-            try:
-                numeric = expr_mod.evaluate(dh[k], values)
-            except ExpressionError as exc:
-                raise doc.error(f"{field}.{k}", str(exc), fields[k]) from None
-            if k == "a" and convention == "standard" and abs(numeric) > 1e3:
-                raise doc.error(f"{field}.a", f"link length {numeric:g} m is implausible (more than 1 km)", fields[k])
+            numeric = doc.number(fields[k], f"{field}.{k}", values)
+            if k in ("a", "d") and abs(numeric) > MAX_LENGTH_M:
+                raise doc.error(f"{field}.{k}", f"{'link length' if k == 'a' else 'offset'} {numeric:g} m is "
+                                "implausible (more than 1 km)", fields[k])
+            if k in ("alpha", "theta") and abs(numeric) > 2 * math.pi + 1e-9:
+                raise doc.error(f"{field}.{k}", f"angle {numeric:g} rad is beyond +-2*pi; DH angles are in "
+                                "radians (write pi/2, not 90)", fields[k])
         joints.append(joint)
         chain.append(DHLink(joint=i, convention=convention, **dh))
     _check_unique(doc, joints, joint_nodes, "joints")
-    base = _transform(doc, top["base"], "base", names) if "base" in top else None
-    tool = _transform(doc, top["tool"], "tool", names) if "tool" in top else None
+    base = _transform(doc, top["base"], "base", names, values) if "base" in top else None
+    tool = _transform(doc, top["tool"], "tool", names, values) if "tool" in top else None
     return RobotSpec(name=name, source=doc.source, form="dh", joints=tuple(joints), task=task,
                      parameters=tuple(values.items()), chain=tuple(chain), base=base, tool=tool,
                      description=description)

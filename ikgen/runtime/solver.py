@@ -6,15 +6,18 @@ its error), never an exception; bad requests raise :class:`~ikgen.errors.SolverI
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ikgen.errors import SolverInputError
+from ikgen.errors import SolverInputError, did_you_mean
 from ikgen.runtime import loop as _loop
 
 METHODS = {"newton": _loop.NEWTON, "dls": _loop.DLS}
 FRAMES = {"base": 0, "tool": 1}
+MAX_ITER = 10_000_000        # iteration budgets beyond this are a typo (and overflow int64 if huge)
+MAX_HISTORY_ROWS = 1_000_000  # history=True allocates max_iter + max_restarts + 1 rows up front
 
 
 @dataclass
@@ -49,14 +52,37 @@ class IKResult:
         return out
 
 
+def _complex(value) -> bool:
+    """True for complex input (np.asarray(..., float64) would silently drop the imaginary part)."""
+    try:
+        return bool(np.iscomplexobj(value))
+    except (TypeError, ValueError):  # ragged lists: the float conversion reports them
+        return False
+
+
 def _as_float_array(value, what):
+    if isinstance(value, (str, bytes, dict)) or _complex(value):
+        raise SolverInputError(f"{what}: expected real numbers, found {_short(value)}")
     try:
         arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise SolverInputError(f"{what}: expected numbers, found {value!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise SolverInputError(f"{what}: expected numbers, found {_short(value)}") from None
     if not np.all(np.isfinite(arr)):
-        raise SolverInputError(f"{what}: every entry must be finite, found {arr.tolist()}")
+        raise SolverInputError(f"{what}: every entry must be finite, found {_short(arr.tolist())}")
     return arr
+
+
+def _short(value, limit=80):
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def _is_real(value):
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def _is_int(value):
+    return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
 
 
 class Robot:
@@ -174,22 +200,28 @@ class Robot:
         limits after a failed start (newton 0, dls 50), reproducible through seed. weights:
         (m,) per-component weights, 0 masks a component. frame: "base" or "tool", the frame
         of the pose error (and of the weights). history: keep every iterate."""
-        if method not in METHODS:
-            raise SolverInputError(f"method: '{method}' is not one of: {', '.join(METHODS)}")
-        if frame not in FRAMES:
-            raise SolverInputError(f"frame: '{frame}' is not one of: {', '.join(FRAMES)}")
+        if not isinstance(method, str) or method not in METHODS:
+            raise SolverInputError(f"method: {_short(method)} is not one of: {', '.join(METHODS)}"
+                                   + (did_you_mean(method, METHODS) if isinstance(method, str) else ""))
+        if not isinstance(frame, str) or frame not in FRAMES:
+            raise SolverInputError(f"frame: {_short(frame)} is not one of: {', '.join(FRAMES)}")
         for name, value in (("tol", tol), ("damping", damping), ("step_max", step_max)):
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise SolverInputError(f"{name}: expected a positive number, found {value!r}")
+            if not (_is_real(value) and math.isfinite(value) and value > 0):
+                raise SolverInputError(f"{name}: expected a positive finite number, found {_short(value)}")
         newton = method == "newton"
         max_iter = (100 if newton else 2000) if max_iter is None else max_iter
         max_restarts = (0 if newton else 50) if max_restarts is None else max_restarts
         for name, value in (("max_iter", max_iter), ("max_restarts", max_restarts), ("attempt_iter", attempt_iter)):
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-                raise SolverInputError(f"{name}: expected a non-negative integer, found {value!r}")
+            if not _is_int(value) or not 0 <= value <= MAX_ITER:
+                raise SolverInputError(f"{name}: expected an integer from 0 to {MAX_ITER}, found {_short(value)}")
+        if not _is_int(seed) or not -2**63 <= seed < 2**63:
+            raise SolverInputError(f"seed: expected an integer (64-bit), found {_short(seed)}")
+        if history and max_iter + max_restarts + 1 > MAX_HISTORY_ROWS:
+            raise SolverInputError(f"history: max_iter + max_restarts is {max_iter + max_restarts}; at most "
+                                   f"{MAX_HISTORY_ROWS - 1} with history=True (lower max_iter)")
         target_arr, w = self._target(target, weights)
         q0_arr = self._guess(q0)
-        params = np.array([tol, damping, step_max])
+        params = np.array([tol, damping, step_max], dtype=np.float64)
         iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter],
                            dtype=np.int64)
         q_out = np.empty(self.dof)

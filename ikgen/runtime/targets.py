@@ -14,7 +14,17 @@ from ikgen.errors import SolverInputError
 from ikgen.runtime.lie import quat_to_matrix, rpy_to_matrix
 
 
+def _complex(value) -> bool:
+    """True for complex input (np.asarray(..., float64) would silently drop the imaginary part)."""
+    try:
+        return bool(np.iscomplexobj(value))
+    except (TypeError, ValueError):  # ragged lists: the float conversion reports them
+        return False
+
+
 def _vec(values, n, what):
+    if isinstance(values, (str, bytes, dict)) or _complex(values):
+        raise SolverInputError(f"{what}: expected {n} real numbers, found {values!r}"[:200])
     try:
         arr = np.asarray(values, dtype=np.float64)
     except (TypeError, ValueError):
@@ -46,8 +56,17 @@ def pose(position, quat_xyzw=None, quat_wxyz=None, rpy=None, matrix=None) -> np.
     elif rpy is not None:
         T[:3, :3] = rpy_to_matrix(*_vec(rpy, 3, "rpy"))
     elif matrix is not None:
-        R = np.asarray(matrix, dtype=np.float64)
+        if isinstance(matrix, (str, bytes, dict)) or _complex(matrix):
+            raise SolverInputError(f"matrix: expected a (3, 3) rotation of real numbers, found {matrix!r}"[:200])
+        try:
+            R = np.asarray(matrix, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise SolverInputError(f"matrix: expected a (3, 3) rotation of numbers, found {matrix!r}"[:200]) from None
         if R.shape != (3, 3) or not np.all(np.isfinite(R)):
             raise SolverInputError(f"matrix: expected a finite (3, 3) rotation, found shape {R.shape}")
+        deviation = float(np.abs(R.T @ R - np.eye(3)).max())
+        if deviation > 1e-6 or np.linalg.det(R) < 0:
+            raise SolverInputError(f"matrix: not a rotation (R^T R - I is {deviation:.3g} off, det {np.linalg.det(R):.6g}); "
+                                   "expected an orthonormal matrix with det +1")
         T[:3, :3] = R
     return T

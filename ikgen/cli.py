@@ -34,8 +34,16 @@ exit code: 0 in sync, 1 stale (each stale file is named), 2 bad input.
 """
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (argparse prints the whole usage block first)."""
+
+    def error(self, message):
+        print(f"ikgen: error: {message} (see: {self.prog} --help)", file=sys.stderr)
+        sys.exit(2)
+
+
 def _parser():
-    p = argparse.ArgumentParser(prog="ikgen", description="Inverse kinematics by code generation: robot file -> "
+    p = _Parser(prog="ikgen", description="Inverse kinematics by code generation: robot file -> "
                                 "sympy -> numba kernels + a shared jitted Newton/DLS loop.",
                                 epilog=_EPILOG_MAIN, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--version", action="version", version=f"ikgen {ikgen.__version__}")
@@ -112,11 +120,22 @@ def _cmd_build(args):
     return 0
 
 
+#: Python argument names in SolverInputError messages -> the solve flags that set them.
+_FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts", "tol": "--tol",
+          "seed": "--seed", "method": "--method", "quat_xyzw": "--quat", "quat_wxyz": "--quat-wxyz",
+          "rpy": "--rpy", "position": "--target"}
+
+
 def _cmd_solve(args):
     robot = ikgen.load(args.file, base=args.base, tip=args.tip)
-    target = _target_from_args(robot, args)
-    result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
-                      max_restarts=args.restarts, seed=args.seed)
+    try:
+        target = _target_from_args(robot, args)
+        result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
+                          max_restarts=args.restarts, seed=args.seed)
+    except ikgen.SolverInputError as exc:
+        name, sep, rest = str(exc).partition(": ")
+        flag = _FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))
+        raise ikgen.SolverInputError(f"{flag}: {rest}" if sep and flag else str(exc)) from None
     if args.json:
         data = result.to_dict()
         data["joint_names"] = list(robot.joint_names)
@@ -142,8 +161,8 @@ def main(argv=None) -> int:
     parser = _parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exc:  # argparse already printed its one-line usage error
-        return 0 if exc.code == 0 else 2
+    except SystemExit as exc:  # --help/--version (0) or _Parser.error, which printed its one line (2)
+        return 0 if exc.code in (0, None) else 2
     if args.command is None:
         parser.print_help()
         return 2

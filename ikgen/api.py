@@ -43,10 +43,10 @@ def _source_label(path, out_dir):
 
 def render(path, out_dir="generated", base=None, tip=None):
     """(spec, text of the generated module) for a robot file; nothing is written."""
+    spec = read_spec(path, base=base, tip=tip)  # before importing sympy: a bad file fails in ~0.1 s
     from ikgen.codegen.render import render_module
     from ikgen.symbolic.model import build_model
 
-    spec = read_spec(path, base=base, tip=tip)
     model = build_model(spec)
     return spec, render_module(spec, model, _source_label(path, out_dir))
 

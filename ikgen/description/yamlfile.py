@@ -139,11 +139,20 @@ def _convert(node, doc, path="", depth=0):
                         "expanded; a robot file needs far fewer (write the values out, or use fewer aliases)", line)
     if depth > 50:
         raise doc.error(path, "nesting is too deep (more than 50 levels)", line)
+    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)) and node.tag not in _COLLECTION_TAGS:
+        # never constructed anyway (only node trees are read), but refused so nobody relies on it
+        raise doc.error(path, f"YAML tag {_tag(node.tag)} is not allowed in a robot file", line)
     if isinstance(node, yaml.MappingNode):
         out = {}
         for key_node, value_node in node.value:
             if not isinstance(key_node, yaml.ScalarNode):
                 raise doc.error(path, "keys must be plain strings", key_node.start_mark.line + 1)
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                raise doc.error(path, "YAML merge keys (<<) are not supported; write the keys out",
+                                key_node.start_mark.line + 1)
+            if key_node.tag not in _SCALAR_TAGS:
+                raise doc.error(path, f"YAML tag {_tag(key_node.tag)} is not allowed in a robot file",
+                                key_node.start_mark.line + 1)
             key = key_node.value
             if key in out:
                 raise doc.error(_join(path, key), f"duplicate key '{key}' (first given on line {out[key][0]})",
@@ -153,7 +162,7 @@ def _convert(node, doc, path="", depth=0):
     if isinstance(node, yaml.SequenceNode):
         return Located([_convert(v, doc, _join(path, i), depth + 1) for i, v in enumerate(node.value)], line)
     if node.tag not in _SCALAR_TAGS:
-        raise doc.error(path, f"tag {node.tag} is not allowed in a robot file", line)
+        raise doc.error(path, f"YAML tag {_tag(node.tag)} is not allowed in a robot file", line)
     value = yaml.SafeLoader.construct_scalar(_SCALAR_LOADER, node)
     tag = node.tag
     try:
@@ -170,11 +179,17 @@ def _convert(node, doc, path="", depth=0):
     return Located(value, line)
 
 
+def _tag(tag):
+    return "!!" + tag[len("tag:yaml.org,2002:"):] if tag.startswith("tag:yaml.org,2002:") else tag
+
+
 def _clip(text, limit=40):
     return repr(text if len(text) <= limit else text[:limit - 3] + "...")
 
 
-_SCALAR_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null")}
+# timestamp: a date such as 2024-01-31 is read as its text (a robot file has no dates to compute with)
+_SCALAR_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "timestamp")}
+_COLLECTION_TAGS = {"tag:yaml.org,2002:map", "tag:yaml.org,2002:seq"}
 _SCALAR_LOADER = yaml.SafeLoader("")
 
 

@@ -154,14 +154,30 @@ def _walk(node, ctx, depth, power):
             what = node.func.id if isinstance(node.func, ast.Name) else _snippet(node.func)
             raise ExpressionError(
                 f"call of '{what}' is not allowed in {text!r}; allowed functions: {', '.join(FUNCTIONS)}")
-        if node.keywords or len(node.args) != FUNCTIONS[node.func.id]:
+        if node.keywords:
+            raise ExpressionError(f"keyword arguments are not allowed, in {text!r}")
+        if len(node.args) != FUNCTIONS[node.func.id]:
             raise ExpressionError(
                 f"{node.func.id} takes {FUNCTIONS[node.func.id]} argument(s) in {text!r}")
         args = [_walk(a, ctx, depth + 1, power) for a in node.args]
         return builder.call(node.func.id, args)
-    kind = type(node).__name__
+    if isinstance(node, (ast.BinOp, ast.UnaryOp)):
+        symbol = _OTHER_OPS.get(type(node.op), type(node.op).__name__)
+        kind = f"operator {symbol}" + (" (use ** for powers)" if symbol == "^" else "")
+    else:
+        kind = _KINDS.get(type(node).__name__, type(node).__name__)
     raise ExpressionError(f"{kind} is not allowed in {text!r}; use numbers, names, + - * / ** and "
                           f"the functions {', '.join(FUNCTIONS)}")
+
+
+_OTHER_OPS = {ast.FloorDiv: "//", ast.Mod: "%", ast.MatMult: "@", ast.BitXor: "^", ast.BitAnd: "&",
+              ast.BitOr: "|", ast.LShift: "<<", ast.RShift: ">>", ast.Not: "not", ast.Invert: "~"}
+_KINDS = {"Compare": "a comparison", "IfExp": "a conditional (if/else)", "Attribute": "attribute access (.)",
+          "Subscript": "a subscript ([...])", "ListComp": "a comprehension", "SetComp": "a comprehension",
+          "DictComp": "a comprehension", "GeneratorExp": "a comprehension", "JoinedStr": "an f-string",
+          "NamedExpr": "an assignment (:=)", "Lambda": "a lambda", "BoolOp": "and/or", "Tuple": "a tuple",
+          "List": "a list", "Dict": "a dict", "Set": "a set", "Starred": "unpacking (*)", "Await": "await",
+          "Yield": "yield", "YieldFrom": "yield", "Slice": "a slice"}
 
 
 def _snippet(node, limit=40):

@@ -62,7 +62,7 @@ class Doc:
                                  f"expected one of: {', '.join(sorted(allowed))}", key_line)
         for key in required:
             if key not in node.value:
-                raise self.error(_join(field, key), "missing required key", node)
+                raise self.error(field, f"missing required key '{key}'", node)
         return {k: v for k, (_, v) in node.value.items()}
 
     def sequence(self, node, field, min_len=0, length=None):
@@ -130,9 +130,12 @@ def _kind(value):
             int: "a number", float: "a number"}.get(type(value), type(value).__name__)
 
 
-def _convert(node, doc, path="", depth=0):
-    """YAML node -> Located tree; mappings become {key: (key_line, Located)}."""
+def _convert(node, doc, path="", depth=0, active=None):
+    """YAML node -> Located tree; mappings become {key: (key_line, Located)}.
+
+    ``active``: ids of the collection nodes being converted (an alias to one of them is a cycle)."""
     line = node.start_mark.line + 1
+    active = set() if active is None else active
     doc.values_left -= 1
     if doc.values_left < 0:
         raise doc.error(path, f"file holds more than {MAX_VALUES} values once YAML aliases (*name) are "
@@ -142,25 +145,14 @@ def _convert(node, doc, path="", depth=0):
     if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)) and node.tag not in _COLLECTION_TAGS:
         # never constructed anyway (only node trees are read), but refused so nobody relies on it
         raise doc.error(path, f"YAML tag {_tag(node.tag)} is not allowed in a robot file", line)
-    if isinstance(node, yaml.MappingNode):
-        out = {}
-        for key_node, value_node in node.value:
-            if not isinstance(key_node, yaml.ScalarNode):
-                raise doc.error(path, "keys must be plain strings", key_node.start_mark.line + 1)
-            if key_node.tag == "tag:yaml.org,2002:merge":
-                raise doc.error(path, "YAML merge keys (<<) are not supported; write the keys out",
-                                key_node.start_mark.line + 1)
-            if key_node.tag not in _SCALAR_TAGS:
-                raise doc.error(path, f"YAML tag {_tag(key_node.tag)} is not allowed in a robot file",
-                                key_node.start_mark.line + 1)
-            key = key_node.value
-            if key in out:
-                raise doc.error(_join(path, key), f"duplicate key '{key}' (first given on line {out[key][0]})",
-                                key_node.start_mark.line + 1)
-            out[key] = (key_node.start_mark.line + 1, _convert(value_node, doc, _join(path, key), depth + 1))
-        return Located(out, line)
-    if isinstance(node, yaml.SequenceNode):
-        return Located([_convert(v, doc, _join(path, i), depth + 1) for i, v in enumerate(node.value)], line)
+    if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+        if id(node) in active:
+            raise doc.error(path, "a YAML alias (*name) refers to a collection that contains it", line)
+        active.add(id(node))
+        try:
+            return _convert_collection(node, doc, path, depth, active, line)
+        finally:
+            active.discard(id(node))
     if node.tag not in _SCALAR_TAGS:
         raise doc.error(path, f"YAML tag {_tag(node.tag)} is not allowed in a robot file", line)
     value = yaml.SafeLoader.construct_scalar(_SCALAR_LOADER, node)
@@ -177,6 +169,26 @@ def _convert(node, doc, path="", depth=0):
     except ValueError:  # e.g. an integer of more than 4300 digits
         raise doc.error(path, f"cannot read the number {_clip(node.value)}", line) from None
     return Located(value, line)
+
+
+def _convert_collection(node, doc, path, depth, active, line):
+    if isinstance(node, yaml.SequenceNode):
+        return Located([_convert(v, doc, _join(path, i), depth + 1, active) for i, v in enumerate(node.value)],
+                       line)
+    out = {}
+    for key_node, value_node in node.value:
+        key_line = key_node.start_mark.line + 1
+        if not isinstance(key_node, yaml.ScalarNode):
+            raise doc.error(path, "keys must be plain strings", key_line)
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            raise doc.error(path, "YAML merge keys (<<) are not supported; write the keys out", key_line)
+        if key_node.tag not in _SCALAR_TAGS:
+            raise doc.error(path, f"YAML tag {_tag(key_node.tag)} is not allowed in a robot file", key_line)
+        key = key_node.value
+        if key in out:
+            raise doc.error(_join(path, key), f"duplicate key '{key}' (first given on line {out[key][0]})", key_line)
+        out[key] = (key_line, _convert(value_node, doc, _join(path, key), depth + 1, active))
+    return Located(out, line)
 
 
 def _tag(tag):
@@ -214,7 +226,9 @@ def read_text(path) -> tuple[str, str]:
             data = fh.read()
         return source, data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise DescriptionError(source, "", f"file is not UTF-8 text (byte {exc.start})") from None
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise DescriptionError(source, "", f"file is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                               f"{exc.start}); save it as UTF-8", line) from None
     except OSError as exc:
         raise DescriptionError(source, "", f"cannot read file: {exc.strerror}") from None
 
@@ -227,6 +241,12 @@ def parse_yaml_text(text, source):
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         line = mark.line + 1 if mark else None
+        context_mark = getattr(exc, "context_mark", None)
+        context = getattr(exc, "context", None)
+        if context and context_mark and mark and context_mark.line != mark.line:
+            problem += f" ({context} started on line {context_mark.line + 1})"
+        if "'\\t'" in problem:
+            problem += "; indent with spaces, not tabs"
         if isinstance(exc, yaml.reader.ReaderError):  # a forbidden character: no mark, only its offset
             line = text.count("\n", 0, exc.position) + 1
             code = exc.character if isinstance(exc.character, int) else ord(exc.character)

@@ -227,8 +227,9 @@ def read_text(path) -> tuple[str, str]:
         return source, data.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = data.count(b"\n", 0, exc.start) + 1
-        raise DescriptionError(source, "", f"file is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
-                               f"{exc.start}); save it as UTF-8", line) from None
+        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise DescriptionError(source, "", f"file is not UTF-8 text (byte 0x{data[exc.start]:02x} in column "
+                               f"{column}); save it as UTF-8", line) from None
     except OSError as exc:
         raise DescriptionError(source, "", f"cannot read file: {exc.strerror}") from None
 

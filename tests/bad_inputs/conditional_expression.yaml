@@ -1,0 +1,4 @@
+# expect: FILE:4: fk.x: a conditional (if/else) is not allowed in 'a if a else 1'; use numbers, names, + - * / ** and the functions sin, cos, tan, asin, acos, atan, atan2, sqrt, exp, log
+name: arm
+joints: [a]
+fk: {x: a if a else 1}

@@ -1,0 +1,3 @@
+# expect: FILE:2: missing required key 'joints'
+name: arm
+fk: {x: cos(a)}

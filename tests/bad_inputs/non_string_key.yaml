@@ -1,0 +1,6 @@
+# expect: FILE:5: fk: keys must be plain strings
+name: arm
+joints: [a]
+fk:
+  ? [x, y]
+  : a

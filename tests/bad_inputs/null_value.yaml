@@ -1,0 +1,4 @@
+# expect: FILE:2: name: expected a string, found nothing (null)
+name:
+joints: [a]
+fk: {x: a}

@@ -1,0 +1,3 @@
+# expect: FILE:2: expected a mapping at the top level, found a list
+- name: arm
+- joints: [a]

@@ -1,0 +1,2 @@
+# expect: FILE:2: expected a mapping at the top level, found a string
+just a string

@@ -1,0 +1,230 @@
+"""Bad and hostile robot files (issue 6): every one gives exactly one clean line, nothing runs.
+
+The corpus is tests/bad_inputs/*.yaml: one small file per case whose first line is
+``# expect: FILE:<line>: <field>: <message>`` - the exact error, with the file's own name
+written as FILE. Each file goes through both ``ikgen.read_spec`` (DescriptionError with that
+message) and the real CLI ``python -m ikgen build FILE --out DIR`` (exit 2, exactly that one
+line on stderr, no traceback, nothing written). Cases that would be large files are generated
+here in tmp dirs instead of being committed.
+"""
+from __future__ import annotations
+
+import concurrent.futures
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import ikgen
+from ikgen.errors import DescriptionError
+
+ROOT = Path(__file__).resolve().parents[1]
+CORPUS = ROOT / "tests" / "bad_inputs"
+CASES = sorted(CORPUS.glob("*.yaml"))
+TIMEOUT = 120  # generous: a hung parser fails the test instead of hanging it
+
+
+def _expectation(path: Path) -> str:
+    first = path.read_bytes().split(b"\n", 1)[0].decode("utf-8")
+    assert first.startswith("# expect: "), f"{path.name}: first line must be '# expect: ...'"
+    return first[len("# expect: "):]
+
+
+def _env():
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    env.setdefault("IKGEN_CACHE_DIR", "/tmp/ikgen-cache-tests")
+    return env
+
+
+def run_cli(args, cwd=ROOT, timeout=TIMEOUT):
+    return subprocess.run([sys.executable, "-m", "ikgen", *args], cwd=cwd, env=_env(), capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def assert_one_line_error(proc, expected=None, contains=()):
+    """Exit 2, stdout empty, stderr exactly one 'ikgen: error: ' line (== expected when given)."""
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 2, (proc.returncode, proc.stderr)
+    assert proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1 and proc.stderr.endswith("\n"), proc.stderr
+    assert lines[0].startswith("ikgen: error: "), lines[0]
+    if expected is not None:
+        assert lines[0] == "ikgen: error: " + expected
+    for part in contains:
+        assert part in lines[0], (part, lines[0])
+    return lines[0]
+
+
+def test_corpus_is_complete():
+    # the issue's list, by file name: a deleted case should fail here, not silently vanish
+    names = {p.stem for p in CASES}
+    required = {"malformed_flow", "unknown_key_paramters", "missing_key_joints", "duplicate_key",
+                "mapping_expected_got_list", "number_expected_got_string", "nan_parameter", "inf_limit",
+                "zero_joints", "duplicate_joint_names", "name_not_identifier", "name_temporary_x0", "name_q",
+                "name_np", "name_math_parameter", "name_keyword_lambda", "name_keyword_class",
+                "joint_type_revolut", "undefined_symbol", "function_not_whitelisted", "dh_nonfinite",
+                "dh_absurd_link_length", "limits_lower_above_upper", "convention_misspelt", "empty",
+                "top_level_list", "multiple_documents", "non_utf8", "tag_python_object_apply",
+                "alias_bomb", "hostile_import", "hostile_subclasses", "hostile_attribute", "hostile_lambda",
+                "hostile_subscript", "hostile_comprehension", "hostile_fstring", "hostile_walrus",
+                "hostile_huge_exponent"}
+    assert required <= names, sorted(required - names)
+    for path in CASES:
+        _expectation(path)
+
+
+# -- the corpus through the Python API ---------------------------------------------------------------
+@pytest.mark.parametrize("path", CASES, ids=lambda p: p.stem)
+def test_read_spec_gives_the_exact_error(path):
+    expected = _expectation(path)
+    with pytest.raises(DescriptionError) as info:
+        ikgen.read_spec(path)
+    exc = info.value
+    message = str(exc)
+    assert "\n" not in message
+    assert Path(exc.source).resolve() == path.resolve()
+    assert message.startswith(exc.source)
+    assert "FILE" + message[len(exc.source):] == expected
+
+
+# -- the corpus through the CLI (one real process per file, run a few at a time) -------------------
+@pytest.fixture(scope="module")
+def cli_runs(tmp_path_factory):
+    base = tmp_path_factory.mktemp("cli-corpus")
+
+    def one(path):
+        out = base / path.stem / "generated"
+        rel = os.path.relpath(path, ROOT)
+        return path, rel, out, run_cli(["build", rel, "--out", str(out)])
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+        return {p: r for p, *r in pool.map(one, CASES)}
+
+
+@pytest.mark.parametrize("path", CASES, ids=lambda p: p.stem)
+def test_cli_build_gives_one_line_and_writes_nothing(path, cli_runs):
+    rel, out, proc = cli_runs[path]
+    assert_one_line_error(proc, _expectation(path).replace("FILE", rel, 1))
+    assert not out.exists() or not any(out.iterdir())
+
+
+# -- cases generated here (too big, or unrepresentable, to commit) --------------------------------
+GOOD_HEAD = "name: arm\njoints: [a]\n"
+
+
+def _generated_cases():
+    nested = "(" * 10000 + "a" + ")" * 10000
+    return {
+        # a file of many megabytes is refused on its size, before any parsing
+        "many_megabytes": (GOOD_HEAD + "fk: {x: a}\ndescription: >-\n" + ("  " + "x" * 78 + "\n") * 80_000,
+                           ["file is", "bytes; robot files larger than 256000 bytes are refused"]),
+        "nested_parens_10000": (GOOD_HEAD + f"fk: {{x: '{nested}'}}\n",
+                                [":3: fk.x: expression is 20001 characters long; at most 2000 are allowed"]),
+        "nested_parens_500": (GOOD_HEAD + "fk: {x: '" + "(" * 500 + "a" + ")" * 500 + "'}\n",
+                              [":3: fk.x: cannot parse expression", "too many nested parentheses"]),
+        "unary_chain_45": (GOOD_HEAD + "fk: {x: '" + "-" * 45 + "a'}\n",
+                             [":3: fk.x: expression", "nested more than 40 levels deep"]),
+        "long_expression": (GOOD_HEAD + "fk: {x: '" + " + ".join(["cos(a)"] * 400) + "'}\n",
+                            [":3: fk.x: expression is 3597 characters long; at most 2000 are allowed"]),
+        "many_terms_short": (GOOD_HEAD + "fk: {x: '" + "+".join(["a"] * 500) + "'}\n",
+                             [":3: fk.x: expression has 1999 parts; at most 400 are allowed"]),
+        "huge_integer": (GOOD_HEAD + "parameters: {L: " + "9" * 5000 + "}\nfk: {x: L*a}\n",
+                         [":3: parameters.L: cannot read the number '99999"]),
+        "too_many_joints": ("name: arm\njoints: [" + ", ".join(f"j{i}" for i in range(100)) + "]\nfk: {x: j0}\n",
+                            [":2: joints: 100 joints; at most 64 are supported"]),
+        "deep_yaml_nesting": (GOOD_HEAD + "fk: {x: a}\ndescription: " + "[" * 10000 + "]" * 10000 + "\n",
+                              ["nest"]),
+        "wide_alias_bomb": ("a: &a [" + ", ".join(["x"] * 50) + "]\n"
+                            + "".join(f"{c}: &{c} [" + ", ".join([f"*{p}"] * 50) + "]\n"
+                                      for p, c in zip("abcdefghij", "bcdefghijk"))
+                            + GOOD_HEAD + "fk: {x: a}\n",
+                            ["values once YAML aliases (*name) are expanded"]),
+    }
+
+
+GENERATED = _generated_cases()
+
+
+@pytest.mark.parametrize("name", sorted(GENERATED))
+def test_generated_cases_api_and_cli(name, tmp_path):
+    text, parts = GENERATED[name]
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(DescriptionError) as info:
+        ikgen.read_spec(path)
+    message = str(info.value)
+    assert "\n" not in message
+    for part in parts:
+        assert part in message, (part, message)
+    out = tmp_path / "generated"
+    proc = run_cli(["build", path.name, "--out", str(out)], cwd=tmp_path)
+    line = assert_one_line_error(proc, contains=parts)
+    assert line.startswith(f"ikgen: error: {path.name}")
+    assert not out.exists()
+
+
+def test_file_name_with_newline_cannot_inject_code(tmp_path):
+    # the robot file's path is printed into comments of the generated module's header; a newline
+    # in it would put the rest of the name on a line of its own - which runs at import
+    name = 'x\nopen("MARKER", "w")\n#.yaml'
+    path = tmp_path / name
+    shutil.copy(ROOT / "robots" / "planar2r.yaml", path)
+    with pytest.raises(DescriptionError, match="file name contains a control character"):
+        ikgen.read_spec(path)
+    proc = run_cli(["build", name, "--out", "generated"], cwd=tmp_path)
+    assert_one_line_error(proc, contains=["file name contains a control character"])
+    assert not (tmp_path / "generated").exists()
+    assert not (tmp_path / "MARKER").exists()
+
+
+# -- hostile files do nothing ---------------------------------------------------------------------
+HOSTILE = sorted(p for p in CASES if p.stem.startswith(("hostile_", "tag_python")))
+
+
+def test_hostile_files_never_run_code(tmp_path):
+    """Every hostile expression in the corpus (and YAML python tags) tries to create MARKER in the
+    working directory. Build and solve each in subprocesses whose cwd is a fresh tmp dir: each
+    must fail with one line, and MARKER must never appear."""
+    assert len(HOSTILE) >= 12
+    marker = tmp_path / "MARKER"
+    for path in HOSTILE:
+        shutil.copy(path, tmp_path / path.name)
+    # real attempts: these would create MARKER if they were ever evaluated
+    assert sum("MARKER" in p.read_text(encoding="utf-8").split("\n", 1)[1] for p in HOSTILE) >= 7
+    jobs = [["build", p.name, "--out", "generated"] for p in HOSTILE]
+    jobs += [["solve", p.name, "--target", "1"] for p in HOSTILE[:4]]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+        procs = list(pool.map(lambda args: run_cli(args, cwd=tmp_path), jobs))
+    for args, proc in zip(jobs, procs):
+        assert_one_line_error(proc)
+        assert not marker.exists(), args
+    # the library path too (load = read + generate + import), in a process with that cwd
+    script = ("import glob, ikgen\n"
+              "for f in sorted(glob.glob('*.yaml')):\n"
+              "    try:\n        ikgen.load(f)\n    except ikgen.DescriptionError:\n        pass\n"
+              "    else:\n        raise SystemExit('accepted ' + f)\n")
+    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=_env(), capture_output=True,
+                          text=True, timeout=TIMEOUT)
+    assert proc.returncode == 0, proc.stderr
+    assert not marker.exists()
+    assert not (tmp_path / "generated").exists()
+
+
+def test_marker_check_can_fail(tmp_path):
+    """The marker test above is not vacuous: running the payload as Python does create MARKER."""
+    payload = (CORPUS / "hostile_import.yaml").read_text(encoding="utf-8").split('x: "', 1)[1].rsplit('"', 1)[0]
+    subprocess.run([sys.executable, "-c", payload], cwd=tmp_path, timeout=TIMEOUT, check=True)
+    assert (tmp_path / "MARKER").exists()
+
+
+def test_alias_bomb_is_bounded():
+    """'billion laughs' with aliases (9 levels x 9 references ~ 4e8 values) finishes - the timeout
+    is generous; before the fix it ran for minutes."""
+    proc = run_cli(["build", "tests/bad_inputs/alias_bomb.yaml", "--out", "/nonexistent/never-written"],
+                   timeout=60)
+    assert_one_line_error(proc, contains=["values once YAML aliases (*name) are expanded"])

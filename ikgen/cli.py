@@ -55,8 +55,16 @@ example:
 """
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (argparse prints the whole usage block first)."""
+
+    def error(self, message):
+        print(f"ikgen: error: {message} (see: {self.prog} --help)", file=sys.stderr)
+        sys.exit(2)
+
+
 def _parser():
-    p = argparse.ArgumentParser(prog="ikgen", description="Inverse kinematics by code generation: robot file -> "
+    p = _Parser(prog="ikgen", description="Inverse kinematics by code generation: robot file -> "
                                 "sympy -> numba kernels + a shared jitted Newton/DLS loop.",
                                 epilog=_EPILOG_MAIN, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--version", action="version", version=f"ikgen {ikgen.__version__}")
@@ -158,6 +166,12 @@ def _cmd_build(args):
     return 0
 
 
+#: Python argument names in SolverInputError messages -> the solve flags that set them.
+_FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts", "tol": "--tol",
+          "seed": "--seed", "method": "--method", "quat_xyzw": "--quat", "quat_wxyz": "--quat-wxyz",
+          "rpy": "--rpy", "position": "--target"}
+
+
 def _cmd_solve(args):
     pictures = args.plot or args.plot_error or args.animate
     if pictures:
@@ -170,9 +184,14 @@ def _cmd_solve(args):
         if args.animate:
             plot.check_path(args.animate, gif=True)
     robot = ikgen.load(args.file, base=args.base, tip=args.tip)
-    target = _target_from_args(robot, args)
-    result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
-                      max_restarts=args.restarts, seed=args.seed, history=bool(pictures))
+    try:
+        target = _target_from_args(robot, args)
+        result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
+                          max_restarts=args.restarts, seed=args.seed, history=bool(pictures))
+    except ikgen.SolverInputError as exc:
+        name, sep, rest = str(exc).partition(": ")
+        flag = _FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))
+        raise ikgen.SolverInputError(f"{flag}: {rest}" if sep and flag else str(exc)) from None
     written = []
     if args.plot:
         written.append(plot.save(plot.solve_figure(result, robot, target, tol=args.tol), args.plot))
@@ -238,8 +257,8 @@ def main(argv=None) -> int:
     parser = _parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exc:  # argparse already printed its one-line usage error
-        return 0 if exc.code == 0 else 2
+    except SystemExit as exc:  # --help/--version (0) or _Parser.error, which printed its one line (2)
+        return 0 if exc.code in (0, None) else 2
     if args.command is None:
         parser.print_help()
         return 2

@@ -137,6 +137,25 @@ def cache_dir():
     return root
 
 
+def _module_name(path):
+    """One name per file: numba's cache records the module name of code that needs a Python
+    environment (the parallel batch solver), so a file imported under two names would fail to
+    load its own cache. A file that is importable as ``<package>.<stem>`` (e.g. generated.ur5)
+    keeps that name; any other file gets a name derived from its absolute path."""
+    path = os.path.abspath(path)
+    folder, stem = os.path.split(os.path.splitext(path)[0])
+    package = os.path.basename(folder)
+    if os.path.exists(os.path.join(folder, "__init__.py")) and package.isidentifier():
+        try:
+            spec = importlib.util.find_spec(package)
+        except (ImportError, ValueError):
+            spec = None
+        if spec is not None and spec.submodule_search_locations and any(
+                os.path.abspath(loc) == folder for loc in spec.submodule_search_locations):
+            return f"{package}.{stem}"
+    return "ikgen_generated_" + hashlib.sha256(path.encode()).hexdigest()[:12] + "_" + stem
+
+
 def import_generated(path):
     """Import a generated module file, checking it was not edited by hand. -> module"""
     from ikgen.codegen.render import body_sha256, parse_header, split_body
@@ -152,18 +171,24 @@ def import_generated(path):
         raise StaleGeneratedError(f"{path}: has no ikgen header; it is not a generated module")
     if body_sha256(split_body(text)) != header["body"]:
         raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); regenerate it with ikgen build")
-    name = "ikgen_generated_" + hashlib.sha256(os.path.abspath(path).encode()).hexdigest()[:12] + "_" + \
-        os.path.splitext(os.path.basename(path))[0]
-    if name in sys.modules and getattr(sys.modules[name], "_IKGEN_BODY", None) == header["body"]:
-        return sys.modules[name]
-    module_spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(module_spec)
-    sys.modules[name] = module
-    try:
-        module_spec.loader.exec_module(module)
-    except BaseException:
-        del sys.modules[name]
-        raise
+    name = _module_name(path)
+    module = sys.modules.get(name)
+    if module is not None and os.path.abspath(getattr(module, "__file__", "") or "") == os.path.abspath(path) \
+            and getattr(module, "_IKGEN_BODY", header["body"]) == header["body"]:
+        module._IKGEN_BODY = header["body"]
+        return module
+    if "." in name:  # importable from its package: import it the ordinary way, under that name
+        sys.modules.pop(name, None)
+        module = importlib.import_module(name)
+    else:
+        module_spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(module_spec)
+        sys.modules[name] = module
+        try:
+            module_spec.loader.exec_module(module)
+        except BaseException:
+            del sys.modules[name]
+            raise
     module._IKGEN_BODY = header["body"]
     return module
 

@@ -15,10 +15,12 @@ Packed arguments (few arguments keep the Python -> numba call cheap):
 from __future__ import annotations
 
 import math
-import time
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from ikgen.runtime.linalg import cholesky_solve, lu_solve
 
@@ -35,12 +37,28 @@ _STALL_WINDOW = 3
 _STALL_DROP = 0.1
 
 
-@numba.njit
+@intrinsic
+def _monotonic_ns(typingctx):
+    """clock_gettime(CLOCK_MONOTONIC) in ns, from nopython code. (numba.objmode would do, but it
+    ties the cached code to the importing module's name, which differs between
+    ``from generated import x`` and ``ikgen.load``.) Linux: CLOCK_MONOTONIC is 1."""
+    def codegen(context, builder, signature, args):
+        i64 = ir.IntType(64)
+        timespec = ir.LiteralStructType([i64, i64])
+        ts = cgutils.alloca_once(builder, timespec)
+        fnty = ir.FunctionType(ir.IntType(32), [ir.IntType(32), timespec.as_pointer()])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "clock_gettime")
+        builder.call(fn, [ir.Constant(ir.IntType(32), 1), ts])
+        sec = builder.load(cgutils.gep_inbounds(builder, ts, 0, 0))
+        nsec = builder.load(cgutils.gep_inbounds(builder, ts, 0, 1))
+        return builder.add(builder.mul(sec, ir.Constant(i64, 1_000_000_000)), nsec)
+    return types.int64(), codegen
+
+
+@numba.njit(inline="always")
 def _clock():
-    """Wall time (s). Leaves nopython mode, so it is only called between starts."""
-    with numba.objmode(t="float64"):
-        t = time.perf_counter()
-    return t
+    """Monotonic wall time in seconds."""
+    return _monotonic_ns() * 1e-9
 
 
 @numba.njit(inline="always")

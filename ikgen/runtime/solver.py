@@ -9,6 +9,7 @@ import math
 import numbers
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 
 from ikgen.errors import SolverInputError, did_you_mean
@@ -156,50 +157,43 @@ class Robot:
             elif arr.shape != (4, 4):
                 raise SolverInputError(f"target: expected a 4x4 pose T_base_tool or a position (3,), "
                                        f"found shape {arr.shape}")
-            else:
-                R = arr[:3, :3]
-                if (np.abs(R.T @ R - np.eye(3)).max() > 1e-6 or np.linalg.det(R) < 0
-                        or np.abs(arr[3] - [0, 0, 0, 1]).max() > 1e-12):
-                    raise SolverInputError("target: the rotation part is not orthonormal with det +1 "
-                                           "(or the last row is not [0, 0, 0, 1])")
+            elif not _poses_ok(arr.reshape(1, 4, 4)):
+                raise SolverInputError("target: the rotation part is not orthonormal with det +1 "
+                                       "(or the last row is not [0, 0, 0, 1])")
         elif arr.shape != (m,):
             raise SolverInputError(f"target: expected {m} values {self.task_names}, found shape {arr.shape}")
+        return np.ascontiguousarray(arr), self._weights(weights, w)
+
+    def _weights(self, weights, w):
+        m = self.task_dim
         if weights is not None:
             wa = _as_float_array(weights, "weights")
             if wa.shape != (m,) or np.any(wa < 0):
                 raise SolverInputError(f"weights: expected {m} non-negative values {self.task_names}, "
-                                       f"found {wa.tolist()}")
+                                       f"found {_short(wa.tolist())}")
             w = w * wa
         if not np.any(w > 0):
             raise SolverInputError("weights: at least one task component must have a positive weight")
-        return np.ascontiguousarray(arr), w
+        return w
 
     def _guess(self, q0):
         if q0 is None:
-            mid = 0.5 * (self.lower + self.upper)
-            return np.where(self.continuous, 0.0, mid)
+            return self._default_q0.copy()
         q = self._q(q0, "q0")
-        outside = ~self.continuous & ((q < self.lower - 1e-12) | (q > self.upper + 1e-12))
-        if np.any(outside):
-            i = int(np.argmax(outside))
+        i = _first_outside(q, self.lower, self.upper, self.continuous)
+        if i >= 0:
             raise SolverInputError(f"q0: {self.joint_names[i]} = {q[i]:.6g} is outside its limits "
                                    f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
-        return np.clip(q, np.where(self.continuous, -np.inf, self.lower),
-                       np.where(self.continuous, np.inf, self.upper))
+        return q
 
-    def ik(self, target, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
-           weights=None, frame="base", history=False, damping=0.1, step_max=3.0,
-           attempt_iter=50) -> IKResult:
-        """Solve fk(q) = target.
+    @property
+    def _default_q0(self):
+        """Mid-limits (0 for continuous joints): TRAC-IK's seed when none is given."""
+        return np.where(self.continuous, 0.0, 0.5 * (self.lower + self.upper))
 
-        target: (m,) for vector tasks; for pose robots a (4, 4) T_base_tool or a (3,) position.
-        q0: (n,) start (default: mid-limits, 0 for continuous joints). method: "dls" (damped
-        least squares, default) or "newton" (the lecture: q += J^-1 dmu). tol: on every
-        |dmu_i| (vector) or on the position (m) and rotation (rad) error norms (pose).
-        max_iter: total iterations (newton 100, dls 2000). max_restarts: random restarts within
-        limits after a failed start (newton 0, dls 50), reproducible through seed. weights:
-        (m,) per-component weights, 0 masks a component. frame: "base" or "tool", the frame
-        of the pose error (and of the weights). history: keep every iterate."""
+    def _options(self, method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter,
+                 timeout, history=False):
+        """Validated (params, iparams) arrays for the loop (see ikgen.runtime.loop)."""
         if not isinstance(method, str) or method not in METHODS:
             raise SolverInputError(f"method: {_short(method)} is not one of: {', '.join(METHODS)}"
                                    + (did_you_mean(method, METHODS) if isinstance(method, str) else ""))
@@ -208,9 +202,11 @@ class Robot:
         for name, value in (("tol", tol), ("damping", damping), ("step_max", step_max)):
             if not (_is_real(value) and math.isfinite(value) and value > 0):
                 raise SolverInputError(f"{name}: expected a positive finite number, found {_short(value)}")
+        if timeout is not None and not (_is_real(timeout) and math.isfinite(timeout) and timeout > 0):
+            raise SolverInputError(f"timeout: expected a positive number of seconds or None, found {_short(timeout)}")
         newton = method == "newton"
-        max_iter = (100 if newton else 2000) if max_iter is None else max_iter
-        max_restarts = (0 if newton else 50) if max_restarts is None else max_restarts
+        max_iter = (100 if newton else DLS_MAX_ITER) if max_iter is None else max_iter
+        max_restarts = (0 if newton else DLS_MAX_RESTARTS) if max_restarts is None else max_restarts
         for name, value in (("max_iter", max_iter), ("max_restarts", max_restarts), ("attempt_iter", attempt_iter)):
             if not _is_int(value) or not 0 <= value <= MAX_ITER:
                 raise SolverInputError(f"{name}: expected an integer from 0 to {MAX_ITER}, found {_short(value)}")
@@ -219,14 +215,32 @@ class Robot:
         if history and max_iter + max_restarts + 1 > MAX_HISTORY_ROWS:
             raise SolverInputError(f"history: max_iter + max_restarts is {max_iter + max_restarts}; at most "
                                    f"{MAX_HISTORY_ROWS - 1} with history=True (lower max_iter)")
-        target_arr, w = self._target(target, weights)
-        q0_arr = self._guess(q0)
-        params = np.array([tol, damping, step_max], dtype=np.float64)
+        params = np.array([tol, damping, step_max, timeout or 0.0], dtype=np.float64)
         iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter],
                            dtype=np.int64)
+        return params, iparams
+
+    def ik(self, target, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
+           weights=None, frame="base", history=False, damping=0.1, step_max=3.0,
+           attempt_iter=50, timeout=None) -> IKResult:
+        """Solve fk(q) = target.
+
+        target: (m,) for vector tasks; for pose robots a (4, 4) T_base_tool or a (3,) position.
+        q0: (n,) start (default: mid-limits, 0 for continuous joints). method: "dls" (damped
+        least squares, default) or "newton" (the lecture: q += J^-1 dmu). tol: on every
+        |dmu_i| (vector) or on the position (m) and rotation (rad) error norms (pose).
+        max_iter: total iterations over all starts (newton 100, dls 5000). max_restarts: random
+        restarts within limits after a failed start (newton 0, dls 500), reproducible through
+        seed. timeout: wall-time budget in seconds for the restarts (None: iterations only).
+        weights: (m,) per-component weights, 0 masks a component. frame: "base" or "tool", the
+        frame of the pose error (and of the weights). history: keep every iterate."""
+        params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
+                                        attempt_iter, timeout, history)
+        target_arr, w = self._target(target, weights)
+        q0_arr = self._guess(q0)
         q_out = np.empty(self.dof)
         info = np.empty(8)
-        rows = max_iter + max_restarts + 1 if history else 0
+        rows = int(iparams[1] + iparams[2] + 1) if history else 0
         hist = np.empty((rows, self.dof + 1))
         self.module.solve_into(target_arr, q0_arr, w, params, iparams, q_out, info, hist)
         status = int(info[0])
@@ -236,3 +250,220 @@ class Robot:
                         position_error=float(info[4]), orientation_error=float(info[5]),
                         history=hist[:k, :self.dof].copy() if history else None,
                         history_error=hist[:k, self.dof].copy() if history else None)
+
+    # -- many problems -----------------------------------------------------------------------------
+    def _targets(self, targets, weights):
+        """(N, ...) validated targets and the (m,) weights shared by all of them."""
+        arr = _as_float_array(targets, "targets")
+        m = self.task_dim
+        w = np.ones(m)
+        if self.task == "pose":
+            if arr.ndim == 2 and arr.shape[1] == 3:
+                T = np.tile(np.eye(4), (arr.shape[0], 1, 1))
+                T[:, :3, 3] = arr
+                arr = T
+                w[3:] = 0.0
+            elif arr.ndim != 3 or arr.shape[1:] != (4, 4):
+                raise SolverInputError(f"targets: expected (N, 4, 4) poses or (N, 3) positions, found shape {arr.shape}")
+            elif not _poses_ok(arr):
+                raise SolverInputError("targets: a rotation part is not orthonormal with det +1 "
+                                       "(or a last row is not [0, 0, 0, 1])")
+        elif arr.ndim != 2 or arr.shape[1] != m:
+            raise SolverInputError(f"targets: expected (N, {m}) values {self.task_names}, found shape {arr.shape}")
+        return np.ascontiguousarray(arr), self._weights(weights, w)
+
+    def _guesses(self, q0, count):
+        if q0 is None:
+            return np.tile(self._default_q0, (count, 1))
+        arr = _as_float_array(q0, "q0")
+        if arr.shape == (self.dof,):
+            arr = np.tile(arr, (count, 1))
+        if arr.shape != (count, self.dof):
+            raise SolverInputError(f"q0: expected ({self.dof},) or ({count}, {self.dof}) joint values, "
+                                   f"found shape {arr.shape}")
+        for row in arr:
+            i = _first_outside(row, self.lower, self.upper, self.continuous)
+            if i >= 0:
+                raise SolverInputError(f"q0: {self.joint_names[i]} = {row[i]:.6g} is outside its limits "
+                                       f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
+        return np.ascontiguousarray(arr)
+
+    def ik_batch(self, targets, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
+                 weights=None, frame="base", damping=0.1, step_max=3.0, attempt_iter=50,
+                 threads=None) -> BatchResult:
+        """Solve many independent problems in parallel over the machine's cores (numba prange).
+
+        targets: (N, 4, 4) or (N, 3) for pose robots, (N, m) otherwise; q0: None, (n,) or (N, n).
+        Problem i seeds its restarts with seed + i, so answers are identical for any thread count.
+        threads: numba threads to use (default: all). Options as for :meth:`ik` (no timeout)."""
+        params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
+                                        attempt_iter, None)
+        target_arr, w = self._targets(targets, weights)
+        q0_arr = self._guesses(q0, target_arr.shape[0])
+        count = target_arr.shape[0]
+        q_out = np.empty((count, self.dof))
+        info = np.empty((count, 8))
+        if count:
+            import numba
+
+            previous = numba.get_num_threads()
+            if threads is not None:
+                if not _is_int(threads) or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+                    raise SolverInputError(f"threads: expected an integer from 1 to "
+                                           f"{numba.config.NUMBA_NUM_THREADS}, found {_short(threads)}")
+                numba.set_num_threads(threads)
+            try:
+                self.module.solve_batch_into(target_arr, q0_arr, w, params, iparams, q_out, info)
+            finally:
+                numba.set_num_threads(previous)
+        return BatchResult(q=q_out, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),
+                           restarts=info[:, 2].astype(np.int64), error=info[:, 3].copy(),
+                           position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy())
+
+    def ik_path(self, targets, q0, max_step=0.5, method="dls", tol=1e-10, max_iter=None, max_restarts=None,
+                seed=0, weights=None, frame="base", damping=0.1, step_max=3.0, attempt_iter=50) -> PathResult:
+        """Solve a sequence of targets, warm-starting each from the previous answer so that the
+        solutions stay on one branch (no elbow flips) and joint motion stays continuous.
+
+        targets: as for :meth:`ik_batch`; q0: (n,) the configuration the path starts from.
+        A step is reported in ``PathResult.jumps`` when it could not be solved from the previous
+        answer (a random restart was needed), or when a joint moves by more than ``max_step``
+        (rad or m). Continuous joints are unwrapped, so their values never jump by 2 pi."""
+        if not (_is_real(max_step) and max_step > 0):
+            raise SolverInputError(f"max_step: expected a positive number, found {_short(max_step)}")
+        params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
+                                        attempt_iter, None)
+        target_arr, w = self._targets(targets, weights)
+        previous = self._guess(q0)
+        count = target_arr.shape[0]
+        q_out = np.empty((count, self.dof))
+        info = np.empty((count, 8))
+        warm = iparams.copy()
+        warm[2] = 0  # first try: from the previous answer only
+        hist = np.empty((0, self.dof + 1))
+        jumps = []
+        for k in range(count):
+            self.module.solve_into(target_arr[k], previous, w, params, warm, q_out[k], info[k], hist)
+            restarted = info[k, 0] != _loop.CONVERGED
+            if restarted:
+                iparams[3] = seed + k
+                self.module.solve_into(target_arr[k], previous, w, params, iparams, q_out[k], info[k], hist)
+            # continuous joints: the representative nearest the previous value
+            delta = np.where(self.continuous, (q_out[k] - previous + np.pi) % (2 * np.pi) - np.pi,
+                             q_out[k] - previous)
+            q_out[k] = previous + delta
+            if restarted or np.max(np.abs(delta)) > max_step:
+                jumps.append(k)
+            previous = q_out[k].copy()
+        return PathResult(q=q_out, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),
+                          restarts=info[:, 2].astype(np.int64), error=info[:, 3].copy(),
+                          position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy(), jumps=jumps)
+
+    def ik_all(self, target, attempts=64, seed=0, tol=1e-10, weights=None, frame="base",
+               distinct_tol=1e-6, max_iter=None) -> list:
+        """The distinct solutions found from ``attempts`` random starts within the limits (in
+        parallel), each verified by FK and within limits, sorted by their joint values.
+
+        Revolute joints are compared modulo 2 pi (q and q + 2 pi are one configuration of the arm);
+        two solutions are distinct when some joint differs by more than ``distinct_tol``."""
+        if not _is_int(attempts) or not 1 <= attempts <= 100_000:
+            raise SolverInputError(f"attempts: expected an integer from 1 to 100000, found {_short(attempts)}")
+        target_arr, w = self._target(target, weights)
+        rng = np.random.default_rng(seed)
+        starts = np.array([self.random_q(rng) for _ in range(attempts)])
+        batch = self.ik_batch(np.repeat(target_arr[None], attempts, axis=0), q0=starts, tol=tol, seed=seed,
+                              max_restarts=0, max_iter=max_iter or 100, frame=frame,
+                              weights=None if weights is None else w)
+        found = []
+        for i in np.flatnonzero(batch.converged):
+            q = batch.q[i]
+            if not self.within_limits(q) or not self._verify(q, target_arr, w, tol):
+                continue
+            revolute = np.array([t == "revolute" for t in self.module.JOINT_TYPES])
+            if any(np.all(np.abs(np.where(revolute, (q - other.q + np.pi) % (2 * np.pi) - np.pi, q - other.q))
+                          <= max(distinct_tol, 10 * tol)) for other in found):
+                continue
+            found.append(IKResult(q=q.copy(), converged=True, status="converged", iterations=int(batch.iterations[i]),
+                                  restarts=0, error=float(batch.error[i]), position_error=float(batch.position_error[i]),
+                                  orientation_error=float(batch.orientation_error[i])))
+        found.sort(key=lambda r: tuple(np.round(r.q, 9)))
+        return found
+
+    def _verify(self, q, target, weights, tol):
+        """Independent check of an answer: FK at q against the target, in numpy."""
+        value = self.fk(q)
+        if self.task == "pose":
+            from ikgen.runtime.lie import rotation_error
+
+            pos_ok = weights[:3].max() == 0 or np.linalg.norm((target[:3, 3] - value[:3, 3])[weights[:3] > 0]) < tol
+            rot_ok = weights[3:].max() == 0 or rotation_error(target[:3, :3], value[:3, :3]) < tol
+            return bool(pos_ok and rot_ok)
+        return bool(np.all(np.abs(target - value)[weights > 0] < tol))
+
+
+@dataclass
+class BatchResult:
+    """Answers to N problems. q: (N, n); status, iterations, restarts: (N,) integers (status codes
+    index ``STATUS_NAMES``); error, position_error, orientation_error: (N,)."""
+
+    q: np.ndarray
+    status: np.ndarray
+    iterations: np.ndarray
+    restarts: np.ndarray
+    error: np.ndarray
+    position_error: np.ndarray
+    orientation_error: np.ndarray
+
+    @property
+    def converged(self) -> np.ndarray:
+        return self.status == _loop.CONVERGED
+
+    @property
+    def status_names(self) -> list:
+        return [_loop.STATUS_NAMES[s] for s in self.status]
+
+
+@dataclass
+class PathResult(BatchResult):
+    """A solved trajectory: BatchResult fields plus ``jumps``, the indices of the steps where
+    continuity could not be kept (see :meth:`Robot.ik_path`)."""
+
+    jumps: list = field(default_factory=list)
+
+    @property
+    def continuous(self) -> bool:
+        return not self.jumps and bool(self.converged.all())
+
+
+STATUS_NAMES = _loop.STATUS_NAMES
+DLS_MAX_ITER = 5000
+DLS_MAX_RESTARTS = 500
+
+
+@numba.njit(cache=True)
+def _poses_ok(T):
+    """True when every (4, 4) in T (N, 4, 4) has an orthonormal rotation with det +1 (to 1e-6)
+    and the last row [0, 0, 0, 1]."""
+    for k in range(T.shape[0]):
+        for i in range(3):
+            for j in range(3):
+                s = T[k, 0, i] * T[k, 0, j] + T[k, 1, i] * T[k, 1, j] + T[k, 2, i] * T[k, 2, j]
+                if abs(s - (1.0 if i == j else 0.0)) > 1e-6:
+                    return False
+        det = (T[k, 0, 0] * (T[k, 1, 1] * T[k, 2, 2] - T[k, 1, 2] * T[k, 2, 1])
+               - T[k, 0, 1] * (T[k, 1, 0] * T[k, 2, 2] - T[k, 1, 2] * T[k, 2, 0])
+               + T[k, 0, 2] * (T[k, 1, 0] * T[k, 2, 1] - T[k, 1, 1] * T[k, 2, 0]))
+        if det < 0.0:
+            return False
+        if abs(T[k, 3, 0]) > 1e-12 or abs(T[k, 3, 1]) > 1e-12 or abs(T[k, 3, 2]) > 1e-12 or abs(T[k, 3, 3] - 1.0) > 1e-12:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _first_outside(q, lower, upper, continuous):
+    """Index of the first joint outside its limits (by more than 1e-12), or -1."""
+    for i in range(q.shape[0]):
+        if not continuous[i] and (q[i] < lower[i] - 1e-12 or q[i] > upper[i] + 1e-12):
+            return i
+    return -1

@@ -1,0 +1,181 @@
+"""Nothing lost (issue 6, item 5): failed builds, interrupted writes, concurrent builds and
+hand-edited generated modules."""
+from __future__ import annotations
+
+import concurrent.futures
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import ikgen
+from ikgen import api
+from ikgen.codegen import write as write_mod
+from ikgen.errors import CodegenError, DescriptionError, StaleGeneratedError
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _env(**extra):
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **extra)
+    env.setdefault("IKGEN_CACHE_DIR", "/tmp/ikgen-cache-tests")
+    return env
+
+
+def run_cli(args, cwd, **env):
+    return subprocess.run([sys.executable, "-m", "ikgen", *args], cwd=cwd, env=_env(**env), capture_output=True,
+                          text=True, timeout=300)
+
+
+@pytest.fixture
+def project(tmp_path):
+    """A copy of robots/ and generated/ (planar2r and ur5) in a tmp project."""
+    shutil.copytree(ROOT / "robots", tmp_path / "robots")
+    (tmp_path / "generated").mkdir()
+    for name in ("planar2r.py", "ur5.py"):
+        shutil.copy(ROOT / "generated" / name, tmp_path / "generated" / name)
+    return tmp_path
+
+
+def snapshot(folder: Path):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
+
+
+def _change_planar(project):
+    """Change planar2r so that a build would really rewrite its module."""
+    path = project / "robots" / "planar2r.yaml"
+    path.write_text(path.read_text().replace("{L1: 1.0, L2: 1.0}", "{L1: 1.5, L2: 1.0}"))
+
+
+def test_failed_build_leaves_generated_files_identical(project, monkeypatch):
+    _change_planar(project)
+    bad = project / "robots" / "broken.yaml"
+    bad.write_text("name: broken\njoints: [a]\nfk: {x: sinh(a)}\n")
+    before = snapshot(project / "generated")
+    monkeypatch.chdir(project)
+    # the bad file last: planar2r (changed) and ur5 are rendered first, and must not be written
+    with pytest.raises(DescriptionError, match="sinh"):
+        ikgen.build(["robots/planar2r.yaml", "robots/ur5.yaml", "robots/broken.yaml"], out_dir="generated")
+    assert snapshot(project / "generated") == before
+    proc = run_cli(["build", "robots/planar2r.yaml", "robots/ur5.yaml", "robots/broken.yaml"], cwd=project)
+    assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1, proc.stderr
+    assert snapshot(project / "generated") == before
+    # and the same build without the bad file does change planar2r: the check above was meaningful
+    ikgen.build(["robots/planar2r.yaml", "robots/ur5.yaml"], out_dir="generated")
+    after = snapshot(project / "generated")
+    assert after["planar2r.py"] != before["planar2r.py"] and after["ur5.py"] == before["ur5.py"]
+
+
+@pytest.mark.parametrize("where", ["replace", "fsync", "write"])
+@pytest.mark.parametrize("error", [OSError(28, "No space left on device"), KeyboardInterrupt()])
+def test_interrupted_write_keeps_previous_file(tmp_path, monkeypatch, where, error):
+    path = tmp_path / "robot.py"
+    path.write_bytes(b"previous contents\n")
+
+    def boom(*args, **kwargs):
+        raise error
+
+    if where == "replace":
+        monkeypatch.setattr(os, "replace", boom)
+    elif where == "fsync":
+        monkeypatch.setattr(os, "fsync", boom)
+    else:  # the data write itself fails half way: the temp file holds part of the text
+        real_fdopen = os.fdopen
+
+        class HalfWriter:
+            def __init__(self, fh):
+                self.fh = fh
+
+            def __enter__(self):
+                return self
+
+            def __exit__(self, *exc):
+                self.fh.close()
+
+            def write(self, data):
+                self.fh.write(data[: len(data) // 2])
+                raise error
+
+            def __getattr__(self, name):
+                return getattr(self.fh, name)
+
+        monkeypatch.setattr(os, "fdopen", lambda fd, mode: HalfWriter(real_fdopen(fd, mode)))
+    expected = CodegenError if isinstance(error, OSError) else KeyboardInterrupt
+    with pytest.raises(expected) as info:
+        write_mod.write_if_changed(str(path), "new contents\n" * 1000)
+    if expected is CodegenError:
+        assert str(info.value).startswith(f"{path}: cannot write: No space left on device")
+    monkeypatch.undo()
+    assert path.read_bytes() == b"previous contents\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["robot.py"]  # no .ikgen-*.tmp left behind
+
+
+def test_write_if_changed_is_atomic_and_idempotent(tmp_path):
+    path = tmp_path / "m.py"
+    assert write_mod.write_if_changed(str(path), "a = 1\n") is True
+    mtime = path.stat().st_mtime_ns
+    assert write_mod.write_if_changed(str(path), "a = 1\n") is False
+    assert path.stat().st_mtime_ns == mtime
+    assert write_mod.write_if_changed(str(path), "a = 2\n") is True
+    assert path.read_text() == "a = 2\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.py"]
+
+
+def test_two_builds_at_once_leave_one_valid_file(project):
+    _change_planar(project)  # both builds really write (the copied module is now stale)
+    target = project / "generated" / "planar2r.py"
+    for _ in range(2):
+        target.unlink(missing_ok=True)
+        with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+            procs = list(pool.map(lambda _: run_cli(["build", "robots/planar2r.yaml", "--quiet"], cwd=project),
+                                  range(2)))
+        for proc in procs:
+            assert proc.returncode == 0, proc.stderr
+        assert sorted(p.name for p in (project / "generated").iterdir()) == ["planar2r.py", "ur5.py"]
+        text = target.read_text()
+        assert text == api.render(str(project / "robots" / "planar2r.yaml"), str(project / "generated"))[1]
+        proc = run_cli(["check", "robots/planar2r.yaml"], cwd=project)
+        assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def _hand_edit(path: Path):
+    text = path.read_text()
+    assert "mu_out[0] = " in text
+    path.write_text(text.replace("mu_out[0] = ", "mu_out[0] = 1.0001 * ", 1))
+
+
+def test_hand_edited_module_detected_by_check(project):
+    _hand_edit(project / "generated" / "planar2r.py")
+    proc = run_cli(["check"], cwd=project)
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    assert proc.stdout.splitlines() == [
+        "generated/planar2r.py: was edited by hand (body-sha256 mismatch); run: ikgen build robots/planar2r.yaml"]
+    assert proc.stderr == ""
+    proc = run_cli(["check", "--rebuild"], cwd=project)
+    assert proc.returncode == 1 and "generated/planar2r.py" in proc.stdout
+
+
+def test_hand_edited_module_refused_on_import(project):
+    path = project / "generated" / "planar2r.py"
+    assert api.import_generated(path).robot.name == "planar2r"  # the intact copy loads
+    _hand_edit(path)
+    with pytest.raises(StaleGeneratedError, match="was edited by hand"):
+        api.import_generated(path)
+    with pytest.raises(StaleGeneratedError, match="was edited by hand"):
+        ikgen.load(str(path))
+
+
+def test_hand_edited_cache_entry_refused_by_load(tmp_path, monkeypatch):
+    """load(robot.yaml) generates into the cache dir; if that cached module is edited, load raises
+    StaleGeneratedError naming the cached file (it does not silently regenerate or run it)."""
+    monkeypatch.setenv("IKGEN_CACHE_DIR", str(tmp_path / "cache"))
+    robot = ikgen.load(str(ROOT / "robots" / "planar2r.yaml"))
+    cached = [p for p in (tmp_path / "cache").iterdir() if p.suffix == ".py"]
+    assert len(cached) == 1 and robot.name == "planar2r"
+    _hand_edit(cached[0])
+    with pytest.raises(StaleGeneratedError) as info:
+        ikgen.load(str(ROOT / "robots" / "planar2r.yaml"))
+    assert str(info.value).startswith(f"{cached[0]}: was edited by hand")

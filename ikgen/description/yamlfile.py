@@ -49,7 +49,7 @@ class Doc:
 
     def error(self, field, message, node=None):
         line = node.line if isinstance(node, Located) else node
-        return DescriptionError(self.source, field, message, line)
+        return DescriptionError(self.source, _one_line(field), _one_line(message), line)
 
     # -- structure ---------------------------------------------------------------------------
     def mapping(self, node, field, required=(), optional=()):
@@ -189,6 +189,14 @@ def _convert_collection(node, doc, path, depth, active, line):
             raise doc.error(_join(path, key), f"duplicate key '{key}' (first given on line {out[key][0]})", key_line)
         out[key] = (key_line, _convert(value_node, doc, _join(path, key), depth + 1, active))
     return Located(out, line)
+
+
+def _one_line(text):
+    """Escape newlines and other unprintable characters that a key or value from the file may
+    carry into a message (a message is one line)."""
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in text)
 
 
 def _tag(tag):

@@ -357,3 +357,33 @@ def test_very_large_robot(scaled_robots, method):
     far = huge.ik([1000.0, 0.0, 0.0], method=method, max_iter=30, max_restarts=1)
     assert_finite_result(far, huge, 30)
     assert not far.converged and far.error > 500
+
+
+# -- NaN in the FK must never look like convergence ----------------------------------------------------
+def test_residuals_propagate_nan():
+    """Bug fixed: vector_residual compared abs(e_i) > measure, which is False for NaN, so a NaN
+    component was skipped (error 0 -> 'converged'); pose_residual's max(pos, rot) dropped a NaN rot."""
+    from ikgen.runtime import lie
+
+    e, work = np.empty(2), np.empty((3, 3))
+    for F in ([np.nan, 0.2], [0.2, np.nan]):
+        measure, _, _ = lie.vector_residual(np.array(F), np.array([1.0, 0.5]), 0, np.zeros((2, 2)), e, np.ones(2),
+                                            work)
+        assert math.isnan(measure)
+    F = np.eye(4)
+    F[0, 0] = np.nan
+    measure, pos, rot = lie.pose_residual(F, np.eye(4), 0, np.zeros((6, 1)), np.empty(6), np.ones(6), work)
+    assert pos == 0.0 and math.isnan(rot) and math.isnan(measure)
+
+
+def test_nan_fk_is_not_converged(tmp_path):
+    # a legal robot whose FK is NaN for a < 0 (sqrt of a negative joint value)
+    (tmp_path / "sqrt1.yaml").write_text("name: sqrt1\njoints: [a]\nfk: {x: sqrt(a)}\n")
+    robot = ikgen.load(str(tmp_path / "sqrt1.yaml"))
+    r = robot.ik([1.0], q0=[-0.5], method="newton", max_iter=10, max_restarts=0)
+    assert not r.converged and r.status == "nonfinite"
+    assert np.all(np.isfinite(r.q))
+    r = robot.ik([1.0], q0=[-0.5], method="dls", max_iter=50, max_restarts=3, seed=1)
+    assert np.all(np.isfinite(r.q))
+    if r.converged:  # a restart may land in a >= 0: then the answer must be real
+        assert abs(math.sqrt(r.q[0]) - 1.0) < 1e-10

@@ -105,6 +105,8 @@ def pose_residual(F, target, frame, J, e, weights, work):
             rot += e[3 + i] * e[3 + i]
     pos = math.sqrt(pos)
     rot = math.sqrt(rot)
+    if math.isnan(pos) or math.isnan(rot):  # max() would drop a NaN second argument
+        return math.nan, pos, rot
     return max(pos, rot), pos, rot
 
 
@@ -116,7 +118,7 @@ def vector_residual(F, target, frame, J, e, weights, work):
     measure = 0.0
     for i in range(m):
         e[i] = target[i] - F[i]
-        if weights[i] != 0.0 and abs(e[i]) > measure:
+        if weights[i] != 0.0 and (abs(e[i]) > measure or math.isnan(e[i])):  # a NaN component sticks
             measure = abs(e[i])
     return measure, measure, 0.0
 

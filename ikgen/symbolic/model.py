@@ -48,11 +48,15 @@ def _fk_model(spec, q, params):
     return KinematicModel(spec, q, mu, J, points)
 
 
-def _transform_matrix(transform: Transform | None, symbols):
+def _transform_matrix(transform: Transform | None, symbols, float_angles=False):
+    """``float_angles``: a float angle becomes a sympy Float, so its sine and cosine are numbers.
+    URDF origins use it: an exact rational angle leaves cos(c) as an atom that never combines,
+    and a chain of general origins then grows without bound (minutes of CSE for 7 joints).
+    Exact angles (ints, expressions such as 'pi/2') stay exact either way."""
     if transform is None:
         return sp.eye(4)
     xyz = [to_sympy(v, symbols) for v in transform.xyz]
-    rpy = [to_sympy(v, symbols) for v in transform.rpy]
+    rpy = [sp.Float(v) if float_angles and isinstance(v, float) else to_sympy(v, symbols) for v in transform.rpy]
     return tf.xyz_rpy(xyz, rpy)
 
 
@@ -80,7 +84,7 @@ def chain_frames(spec: RobotSpec, q, params):
                 T = T * tf.rot_z(theta + (0 if prismatic else q[link.joint])) * \
                     tf.trans(0, 0, d + (q[link.joint] if prismatic else 0))
         elif isinstance(link, AxisLink):
-            T = T * _transform_matrix(link.origin, symbols)
+            T = T * _transform_matrix(link.origin, symbols, float_angles=True)
             if link.joint is not None:
                 joint = spec.joints[link.joint]
                 prismatic = joint.type == "prismatic"

@@ -209,9 +209,13 @@ def load(path, base=None, tip=None):
     spec = read_spec(path, base=base, tip=tip)
     key = hashlib.sha256(f"{spec.sha256()}|{generator_sha256()}|{RUNTIME_SHA256}".encode()).hexdigest()[:16]
     target = os.path.join(cache_dir(), f"{spec.name}_{key}.py")
-    if not os.path.exists(target):
-        from ikgen.codegen.render import render_module
-        from ikgen.symbolic.model import build_model
+    if os.path.exists(target):
+        try:
+            return import_generated(target).robot
+        except StaleGeneratedError:
+            pass  # a damaged cache entry: regenerate it below
+    from ikgen.codegen.render import render_module
+    from ikgen.symbolic.model import build_model
 
-        write_if_changed(target, render_module(spec, build_model(spec), os.path.basename(path)))
+    write_if_changed(target, render_module(spec, build_model(spec), os.path.basename(path)))
     return import_generated(target).robot

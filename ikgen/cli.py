@@ -94,6 +94,11 @@ def _parser():
     s.add_argument("--seed", type=int, default=0, help="seed of the restarts (default 0)")
     s.add_argument("--base", metavar="LINK", help="URDF: base link")
     s.add_argument("--tip", metavar="LINK", help="URDF: tip link")
+    s.add_argument("--timeout", type=float, default=None, metavar="S",
+                   help="wall-time budget for restarts, in seconds (default: iterations only)")
+    s.add_argument("--all", action="store_true",
+                   help="print every distinct solution found from --attempts random starts (verified by FK)")
+    s.add_argument("--attempts", type=int, default=64, metavar="N", help="random starts for --all (default 64)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("--plot", metavar="FIG", help="write the iterates + error figure (.png, .svg, .pdf)")
     s.add_argument("--plot-error", metavar="FIG", help="write the error-per-iteration figure")
@@ -169,7 +174,7 @@ def _cmd_build(args):
 #: Python argument names in SolverInputError messages -> the solve flags that set them.
 _FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts", "tol": "--tol",
           "seed": "--seed", "method": "--method", "quat_xyzw": "--quat", "quat_wxyz": "--quat-wxyz",
-          "rpy": "--rpy", "position": "--target"}
+          "rpy": "--rpy", "position": "--target", "timeout": "--timeout", "attempts": "--attempts"}
 
 
 def _cmd_solve(args):
@@ -186,8 +191,13 @@ def _cmd_solve(args):
     robot = ikgen.load(args.file, base=args.base, tip=args.tip)
     try:
         target = _target_from_args(robot, args)
+        if args.all:
+            if pictures:
+                raise ikgen.SolverInputError("--all: pictures show one solve; drop --plot/--animate or --all")
+            return _print_all(robot, robot.ik_all(target, attempts=args.attempts, seed=args.seed, tol=args.tol),
+                              args.json)
         result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
-                          max_restarts=args.restarts, seed=args.seed, history=bool(pictures))
+                          max_restarts=args.restarts, seed=args.seed, history=bool(pictures), timeout=args.timeout)
     except ikgen.SolverInputError as exc:
         name, sep, rest = str(exc).partition(": ")
         flag = _FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))
@@ -213,6 +223,18 @@ def _cmd_solve(args):
         for path in written:
             print(f"wrote {path}")
     return 0 if result.converged else 1
+
+
+def _print_all(robot, solutions, as_json):
+    if as_json:
+        print(json.dumps({"joint_names": list(robot.joint_names), "count": len(solutions),
+                          "solutions": [s.to_dict() for s in solutions]}))
+    else:
+        print(f"{robot.name}: {len(solutions)} distinct solution(s)")
+        for i, s in enumerate(solutions):
+            print(f"  [{i}] " + "  ".join(f"{n}={v:.9g}" for n, v in zip(robot.joint_names, s.q))
+                  + f"   error {s.error:.2g}")
+    return 0 if solutions else 1
 
 
 def _cmd_plot(args):

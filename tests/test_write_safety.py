@@ -33,8 +33,10 @@ def run_cli(args, cwd, **env):
 @pytest.fixture
 def project(tmp_path):
     """A copy of robots/ and generated/ (planar2r and ur5) in a tmp project."""
-    shutil.copytree(ROOT / "robots", tmp_path / "robots")
+    (tmp_path / "robots").mkdir()
     (tmp_path / "generated").mkdir()
+    for name in ("planar2r.yaml", "ur5.yaml"):
+        shutil.copy(ROOT / "robots" / name, tmp_path / "robots" / name)
     for name in ("planar2r.py", "ur5.py"):
         shutil.copy(ROOT / "generated" / name, tmp_path / "generated" / name)
     return tmp_path
@@ -168,14 +170,15 @@ def test_hand_edited_module_refused_on_import(project):
         ikgen.load(str(path))
 
 
-def test_hand_edited_cache_entry_refused_by_load(tmp_path, monkeypatch):
-    """load(robot.yaml) generates into the cache dir; if that cached module is edited, load raises
-    StaleGeneratedError naming the cached file (it does not silently regenerate or run it)."""
+def test_hand_edited_cache_entry_is_regenerated_by_load(tmp_path, monkeypatch):
+    """load(robot.yaml) generates into the cache dir; if that cached module is damaged, load
+    regenerates it from the robot file (the cache is ikgen's own) and never runs the edited code."""
     monkeypatch.setenv("IKGEN_CACHE_DIR", str(tmp_path / "cache"))
     robot = ikgen.load(str(ROOT / "robots" / "planar2r.yaml"))
     cached = [p for p in (tmp_path / "cache").iterdir() if p.suffix == ".py"]
     assert len(cached) == 1 and robot.name == "planar2r"
+    original = cached[0].read_bytes()
     _hand_edit(cached[0])
-    with pytest.raises(StaleGeneratedError) as info:
-        ikgen.load(str(ROOT / "robots" / "planar2r.yaml"))
-    assert str(info.value).startswith(f"{cached[0]}: was edited by hand")
+    again = ikgen.load(str(ROOT / "robots" / "planar2r.yaml"))
+    assert cached[0].read_bytes() == original
+    assert again.fk([0.0, 0.0]).tolist() == [2.0, 0.0]

@@ -139,6 +139,8 @@ def render_module(spec, model, source_label: str) -> str:
     """The complete text of generated/<name>.py. ``source_label``: the robot file's path as the
     header shows it (relative, so output does not depend on where it was built)."""
     kernels, points_shape = plan_kernels(model)
+    # the label lands in comment lines: a newline in a file name must not start a line of code
+    source_label = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in source_label)
     joints = spec.joints
     task_doc = {
         "vector": f"task = ({', '.join(spec.task_names)})",

@@ -10,9 +10,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import sympy as sp
 
 from ikgen.description.spec import AxisLink, DHLink, RobotSpec, Transform
+from ikgen.errors import DescriptionError
 from ikgen.symbolic import transforms as tf
 from ikgen.symbolic.expr import to_sympy
 
@@ -34,9 +36,27 @@ def build_model(spec: RobotSpec) -> KinematicModel:
     q = joint_symbols(spec.dof)
     params = {name: sp.Float(value) if value != int(value) else sp.Integer(int(value))
               for name, value in spec.parameters}
-    if spec.form == "fk":
-        return _fk_model(spec, q, params)
-    return _chain_model(spec, q, params)
+    model = _fk_model(spec, q, params) if spec.form == "fk" else _chain_model(spec, q, params)
+    _check_finite(model)
+    return model
+
+
+_NONFINITE = (sp.nan, sp.zoo, sp.oo, -sp.oo)
+
+
+def _check_finite(model):
+    """sympy folds a/(b - b) into nan: such a kernel would return NaN for every q."""
+    names = model.spec.task_names if model.spec.form == "fk" else None
+    for i, expr in enumerate(model.task_values):
+        if expr.has(*_NONFINITE):
+            field = f"fk.{names[i]}" if names else "chain"
+            raise DescriptionError(model.spec.source, field, "simplifies to a non-finite value (nan or infinity, "
+                                   "e.g. a division by zero) for every joint value; fix the expression")
+    for (r, c), expr in np.ndenumerate(np.array(model.jacobian.tolist(), dtype=object)):
+        if expr.has(*_NONFINITE):
+            field = f"fk.{names[r]}" if names else "chain"
+            raise DescriptionError(model.spec.source, field, f"its derivative by joint {c} is non-finite "
+                                   "(nan or infinity) for every joint value; fix the expression")
 
 
 def _fk_model(spec, q, params):

@@ -94,6 +94,10 @@ $kernels
 def solve_into(target, q0, weights, params, iparams, q_out, info, hist):
     """One IK solve, all iterations and restarts in this call (see ikgen.runtime.loop).
     target: $target_doc; q0, q_out: ($dof,); weights: ($task_dim,)."""
+    if not $target_ok(target):
+        info[:] = 0.0
+        info[0] = _loop.INVALID
+        return
     F = np.empty($value_shape)
     J = np.empty(($task_dim, $dof))
     _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, target, q0, weights, params, iparams,
@@ -106,13 +110,17 @@ def solve_batch_into(targets, q0s, weights, params, iparams, q_out, info_out):
     q0s, q_out: (N, $dof); info_out: (N, 8). Problem i seeds its restarts with iparams[3] + i,
     so the answers do not depend on the number of threads."""
     for i in numba.prange(q0s.shape[0]):
-        ip = iparams.copy()
-        ip[3] = iparams[3] + i
-        F = np.empty($value_shape)
-        J = np.empty(($task_dim, $dof))
-        hist = np.empty((0, $dof + 1))
-        _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, targets[i], q0s[i],
-                    weights, params, ip, F, J, q_out[i], info_out[i], hist)
+        if not $target_ok(targets[i]):
+            info_out[i, :] = 0.0
+            info_out[i, 0] = _loop.INVALID
+        else:
+            ip = iparams.copy()
+            ip[3] = iparams[3] + i
+            F = np.empty($value_shape)
+            J = np.empty(($task_dim, $dof))
+            hist = np.empty((0, $dof + 1))
+            _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, targets[i], q0s[i],
+                        weights, params, ip, F, J, q_out[i], info_out[i], hist)
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).
@@ -176,6 +184,7 @@ def render_module(spec, model, source_label: str) -> str:
         value_shape="(4, 4)" if spec.task == "pose" else f"({spec.task_dim},)",
         target_shape_doc="4, 4" if spec.task == "pose" else f"{spec.task_dim}",
         residual="_lie.pose_residual" if spec.task == "pose" else "_lie.vector_residual",
+        target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.vector_target_ok",
     )
     header = "\n".join([
         _RULE,

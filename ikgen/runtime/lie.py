@@ -150,6 +150,32 @@ def vector_residual(F, target, frame, J, e, weights, work):
     return measure, measure, 0.0
 
 
+@numba.njit
+def pose_target_ok(T):
+    """A finite (4, 4) with an orthonormal rotation of det +1 (to 1e-6) and last row [0, 0, 0, 1]."""
+    for i in range(4):
+        for j in range(4):
+            if not math.isfinite(T[i, j]):
+                return False
+    for i in range(3):
+        for j in range(3):
+            s = T[0, i] * T[0, j] + T[1, i] * T[1, j] + T[2, i] * T[2, j]
+            if abs(s - (1.0 if i == j else 0.0)) > 1e-6:
+                return False
+    det = (T[0, 0] * (T[1, 1] * T[2, 2] - T[1, 2] * T[2, 1]) - T[0, 1] * (T[1, 0] * T[2, 2] - T[1, 2] * T[2, 0])
+           + T[0, 2] * (T[1, 0] * T[2, 1] - T[1, 1] * T[2, 0]))
+    return det > 0.0 and T[3, 0] == 0.0 and T[3, 1] == 0.0 and T[3, 2] == 0.0 and T[3, 3] == 1.0
+
+
+@numba.njit
+def vector_target_ok(target):
+    """Every entry finite."""
+    for i in range(target.shape[0]):
+        if not math.isfinite(target[i]):
+            return False
+    return True
+
+
 # -- numpy helpers for the Python side (targets, checks, tests) ---------------------------------
 def rotation_log_np(R) -> np.ndarray:
     """numpy wrapper of :func:`rotation_log` for one (3, 3) rotation."""

@@ -24,8 +24,9 @@ from numba.extending import intrinsic
 
 from ikgen.runtime.linalg import cholesky_solve, lu_solve
 
-CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE, TIMEOUT = 0, 1, 2, 3, 4, 5, 6
-STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite", "timeout")
+CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE, TIMEOUT, INVALID = 0, 1, 2, 3, 4, 5, 6, 7
+STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite", "timeout",
+                "invalid_input")
 NEWTON, DLS = 0, 1
 TWO_PI = 2.0 * math.pi
 _LAMBDA_MAX = 1e12   # relative damping beyond which a start is declared stuck
@@ -148,6 +149,25 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
     The answer written to q_out is the best iterate found (within limits when one was);
     status CONVERGED means its own FK matched the target within tol and it is within limits.
     """
+    # Inputs are checked here too, so a caller passing float64 arrays skips Python-side
+    # validation; the facade turns INVALID into the precise SolverInputError.
+    valid = True
+    for i in range(n):
+        if not math.isfinite(q0[i]) or (not continuous[i] and (q0[i] < lower[i] - 1e-12 or q0[i] > upper[i] + 1e-12)):
+            valid = False
+    for r in range(m):
+        if not (weights[r] >= 0.0 and math.isfinite(weights[r])):
+            valid = False
+    if not valid:
+        for i in range(n):
+            q_out[i] = q0[i] if math.isfinite(q0[i]) else 0.0
+        info[0] = INVALID
+        for k in range(1, 8):
+            info[k] = 0.0
+        info[3] = np.inf
+        info[4] = np.inf
+        info[5] = np.inf
+        return
     tol = params[0]
     lambda0 = params[1]
     step_max = params[2]

@@ -62,13 +62,16 @@ def _complex(value) -> bool:
 
 
 def _as_float_array(value, what):
-    if isinstance(value, (str, bytes, dict)) or _complex(value):
-        raise SolverInputError(f"{what}: expected real numbers, found {_short(value)}")
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError, OverflowError):
-        raise SolverInputError(f"{what}: expected numbers, found {_short(value)}") from None
-    if not np.all(np.isfinite(arr)):
+    if type(value) is np.ndarray and value.dtype == np.float64:
+        arr = value  # the common case in control loops: no conversion, no copy
+    else:
+        if isinstance(value, (str, bytes, dict)) or _complex(value):
+            raise SolverInputError(f"{what}: expected real numbers, found {_short(value)}")
+        try:
+            arr = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            raise SolverInputError(f"{what}: expected numbers, found {_short(value)}") from None
+    if not _all_finite(arr.reshape(-1)):
         raise SolverInputError(f"{what}: every entry must be finite, found {_short(arr.tolist())}")
     return arr
 
@@ -105,6 +108,10 @@ class Robot:
         self.task_dim = module.TASK_DIM
         self.source = module.SOURCE
         self._fk_shape = (4, 4) if self.task == "pose" else (self.task_dim,)
+        self._target_shape = self._fk_shape
+        self._unit_weights = np.ones(self.task_dim)  # only ever read by the loop
+        self._mid_q0 = self._default_q0
+        self._no_history = np.empty((0, self.dof + 1))  # zero rows: nothing is ever written
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
@@ -165,13 +172,14 @@ class Robot:
         return np.ascontiguousarray(arr), self._weights(weights, w)
 
     def _weights(self, weights, w):
+        if weights is None:
+            return w  # all ones, or position-only: valid by construction
         m = self.task_dim
-        if weights is not None:
-            wa = _as_float_array(weights, "weights")
-            if wa.shape != (m,) or np.any(wa < 0):
-                raise SolverInputError(f"weights: expected {m} non-negative values {self.task_names}, "
-                                       f"found {_short(wa.tolist())}")
-            w = w * wa
+        wa = _as_float_array(weights, "weights")
+        if wa.shape != (m,) or np.any(wa < 0):
+            raise SolverInputError(f"weights: expected {m} non-negative values {self.task_names}, "
+                                   f"found {_short(wa.tolist())}")
+        w = w * wa
         if not np.any(w > 0):
             raise SolverInputError("weights: at least one task component must have a positive weight")
         return w
@@ -191,8 +199,24 @@ class Robot:
         """Mid-limits (0 for continuous joints): TRAC-IK's seed when none is given."""
         return np.where(self.continuous, 0.0, 0.5 * (self.lower + self.upper))
 
-    def _options(self, method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter,
-                 timeout, history=False):
+    def _options(self, *key):
+        """Validated (params, iparams) arrays for the loop, memoised: a control loop calls ik with
+        the same options every time, and validating them costs more than a solve. The arrays are
+        only read by the loop; callers that change one copy it first."""
+        try:
+            return _OPTIONS_MEMO[key]
+        except KeyError:
+            pass
+        except TypeError:  # an unhashable option (e.g. an array as tol): validate, do not memoise
+            return self._check_options(*key)
+        value = self._check_options(*key)
+        if len(_OPTIONS_MEMO) > 1024:
+            _OPTIONS_MEMO.clear()
+        _OPTIONS_MEMO[key] = value
+        return value
+
+    def _check_options(self, method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter,
+                       timeout, history=False):
         """Validated (params, iparams) arrays for the loop (see ikgen.runtime.loop)."""
         if not isinstance(method, str) or method not in METHODS:
             raise SolverInputError(f"method: {_short(method)} is not one of: {', '.join(METHODS)}"
@@ -236,14 +260,30 @@ class Robot:
         frame of the pose error (and of the weights). history: keep every iterate."""
         params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
                                         attempt_iter, timeout, history)
-        target_arr, w = self._target(target, weights)
-        q0_arr = self._guess(q0)
+        # Fast path for control loops: C-contiguous float64 arrays of the right shape go straight to
+        # the jitted call, which checks finiteness, the rotation and the limits itself (status
+        # invalid_input); only then is the Python validation run, to say what was wrong.
+        if (type(target) is np.ndarray and target.dtype.char == "d" and target.shape == self._target_shape
+                and target.flags.c_contiguous and weights is None):
+            target_arr, w = target, self._unit_weights
+        else:
+            target_arr, w = self._target(target, weights)
+        if q0 is None:
+            q0_arr = self._mid_q0
+        elif (type(q0) is np.ndarray and q0.dtype.char == "d" and q0.shape == (self.dof,)
+              and q0.flags.c_contiguous):
+            q0_arr = q0
+        else:
+            q0_arr = self._guess(q0)
         q_out = np.empty(self.dof)
         info = np.empty(8)
-        rows = int(iparams[1] + iparams[2] + 1) if history else 0
-        hist = np.empty((rows, self.dof + 1))
+        hist = np.empty((int(iparams[1] + iparams[2] + 1), self.dof + 1)) if history else self._no_history
         self.module.solve_into(target_arr, q0_arr, w, params, iparams, q_out, info, hist)
         status = int(info[0])
+        if status == _loop.INVALID:
+            self._target(target, weights)
+            self._guess(q0)
+            raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
         k = int(info[6])
         return IKResult(q=q_out, converged=status == _loop.CONVERGED, status=_loop.STATUS_NAMES[status],
                         iterations=int(info[1]), restarts=int(info[2]), error=float(info[3]),
@@ -338,6 +378,7 @@ class Robot:
         count = target_arr.shape[0]
         q_out = np.empty((count, self.dof))
         info = np.empty((count, 8))
+        iparams = iparams.copy()
         warm = iparams.copy()
         warm[2] = 0  # first try: from the previous answer only
         hist = np.empty((0, self.dof + 1))
@@ -436,6 +477,7 @@ class PathResult(BatchResult):
 
 
 STATUS_NAMES = _loop.STATUS_NAMES
+_OPTIONS_MEMO = {}
 DLS_MAX_ITER = 5000
 DLS_MAX_RESTARTS = 500
 
@@ -456,6 +498,14 @@ def _poses_ok(T):
         if det < 0.0:
             return False
         if abs(T[k, 3, 0]) > 1e-12 or abs(T[k, 3, 1]) > 1e-12 or abs(T[k, 3, 2]) > 1e-12 or abs(T[k, 3, 3] - 1.0) > 1e-12:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def _all_finite(values):
+    for v in values:
+        if not math.isfinite(v):
             return False
     return True
 

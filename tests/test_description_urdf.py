@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 import ikgen
 from ikgen import cli
 from ikgen.api import import_generated
-from ikgen.description.urdf import load_urdf
+from ikgen.description.urdf import load_urdf, sanitise_name
 from ikgen.errors import DescriptionError
 from ikgen.runtime.lie import rotation_error
 
@@ -54,7 +54,7 @@ class ReferenceChain:
 
     def __init__(self, path, base, tip):
         root = ET.parse(path).getroot()
-        by_child = {j.find("child").get("link"): j for j in root.iter("joint")}
+        by_child = {j.find("child").get("link"): j for j in root.findall("joint")}
         chain, link = [], tip
         while link != base:
             joint = by_child[link]
@@ -66,7 +66,9 @@ class ReferenceChain:
             axis_el = joint.find("axis")
             axis = np.array([float(v) for v in axis_el.get("xyz").split()]) if axis_el is not None \
                 else np.array([1.0, 0.0, 0.0])
-            self.steps.append((joint.get("name"), kind, _origin(joint), axis / np.linalg.norm(axis)))
+            if kind != "fixed":
+                axis = axis / np.linalg.norm(axis)
+            self.steps.append((joint.get("name"), kind, _origin(joint), axis))
         self.joint_names = tuple(name for name, kind, _, _ in self.steps if kind != "fixed")
 
     def fk(self, q):
@@ -142,9 +144,35 @@ def test_real_urdf_fk_and_jacobian_match_numpy_reference(name, path, base, tip, 
 def test_committed_copies_keep_the_published_limits(name, path, base, tip, request):
     robot = request.getfixturevalue(name)
     root = ET.parse(path).getroot()
-    limits = {j.get("name"): j.find("limit") for j in root.iter("joint")}
+    limits = {j.get("name"): j.find("limit") for j in root.findall("joint")}
     for joint, lo, hi in zip(robot.joint_names, robot.lower, robot.upper):
         assert (lo, hi) == (float(limits[joint].get("lower")), float(limits[joint].get("upper")))
+
+
+def _published(relative):
+    """A file of the installed example-robot-data package (the 'bench' extra), or None."""
+    import importlib.metadata
+
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        return None
+    path = dist.locate_file(f"cmeel.prefix/share/example-robot-data/robots/{relative}")
+    return str(path) if os.path.isfile(path) else None
+
+
+@pytest.mark.parametrize("relative, copy, base, tip", [
+    ("ur_description/urdf/ur5_robot.urdf", UR5_URDF, "base_link", "tool0"),
+    ("panda_description/urdf/panda.urdf", PANDA_URDF, "panda_link0", "panda_link8"),
+])
+def test_committed_copy_has_the_published_chain(relative, copy, base, tip):
+    published = _published(relative)
+    if published is None:
+        pytest.skip("example-robot-data is not installed (pip install .[bench])")
+    a, b = load_urdf(published, base=base, tip=tip), load_urdf(copy, base=base, tip=tip)
+    assert (a.joints, a.chain, a.name) == (b.joints, b.chain, b.name)
+    with pytest.raises(DescriptionError, match="ambiguous"):  # the full trees need --tip as well
+        load_urdf(published)
 
 
 def test_urdf_and_dh_ur5_agree_up_to_constant_frames(ur5_urdf, ur5_dh):
@@ -288,6 +316,15 @@ def test_spec_of_a_small_urdf(tmp_path):
     assert spec.chain[1].origin.xyz == (0.5, 0.0, 0.0)
 
 
+def test_angles_near_multiples_of_half_pi_are_exact_others_kept():
+    spec = load_urdf(UR5_URDF, base="base_link", tip="tool0")
+    assert spec.chain[1].origin.rpy == (0, "pi/2", 0)        # 1.57079632679 in the file
+    assert spec.chain[-1].origin.rpy == ("-pi/2", 0, 0)      # tool0's fixed joint
+    assert spec.chain[-1].joint is None and spec.chain[-1].name == "wrist_3_link-tool0_fixed_joint"
+    hand = load_urdf(PANDA_URDF, tip="panda_hand")
+    assert hand.chain[-1].origin.rpy == (0, 0, -0.7853981633974483)
+
+
 def test_cli_build_with_base_and_tip_and_load(tmp_path, capsys):
     sensor = ('<link name="tool"/><joint name="flange" type="fixed"><parent link="lower"/><child link="tool"/>'
               '<origin xyz="0.3 0 0"/></joint><link name="cam"/><joint name="cam_mount" type="fixed">'
@@ -360,6 +397,7 @@ def _robot(*parts, links=("a", "b", "c")):
             + "\n".join(parts) + "\n</robot>\n")
 
 
+LIMIT = '<limit lower="-1" upper="1"/>'
 GOOD_AB = _joint("j1", "a", "b")
 GOOD_BC = _joint("j2", "b", "c")
 LAUGHS = ('<?xml version="1.0"?>\n<!DOCTYPE lolz [\n <!ENTITY lol "lol">\n'
@@ -402,6 +440,10 @@ REFUSALS = [
      ["<limit> has no 'upper'"]),
     ("lower-above-upper", _robot(GOOD_AB, _joint("j2", "b", "c", body='<limit lower="1" upper="-1"/>')), [],
      ["joint j2 limit", "lower limit 1 must be less than upper limit -1"]),
+    ("zero-range", _robot(GOOD_AB, _joint("j2", "b", "c", body='<limit lower="0" upper="0"/>')), [],
+     ["lower = upper = 0", "no range", 'type="continuous"', 'type="fixed"']),
+    ("many-leaves", _robot(*[_joint(f"j{i}", "a", f"s{i}", "fixed", "") for i in range(15)],
+                           links=["a"] + [f"s{i}" for i in range(15)]), [], ["15 leaf links", "s11, ... (3 more)"]),
     ("too-wide", _robot(GOOD_AB, _joint("j2", "b", "c", body='<limit lower="-10" upper="10"/>')), [],
      ["wider than 4*pi", "continuous"]),
     ("nan-origin", _robot(GOOD_AB, _joint("j2", "b", "c", body='<origin xyz="0 nan 0"/><limit lower="-1" upper="1"/>')),
@@ -410,7 +452,7 @@ REFUSALS = [
      ["joint j2 limit upper", "finite number"]),
     ("overflow", _robot(GOOD_AB, _joint("j2", "b", "c", body='<limit lower="-1" upper="1e999"/>')), [],
      ["finite number"]),
-    ("not-a-number", _robot(GOOD_AB, _joint("j2", "b", "c", body='<origin rpy="0 0 ${pi}"/><limit lower="-1" upper="1"/>')),
+    ("not-a-number", _robot(GOOD_AB, _joint("j2", "b", "c", body='<origin rpy="0 0 ${pi}"/>' + LIMIT)),
      [], ["joint j2 origin rpy", "expected a number, found '${pi}'"]),
     ("two-numbers", _robot(GOOD_AB, _joint("j2", "b", "c", body='<origin xyz="0 1"/><limit lower="-1" upper="1"/>')),
      [], ["expected 3 numbers"]),
@@ -423,7 +465,7 @@ REFUSALS = [
      ["unknown joint type 'revolut' (did you mean 'revolute'?)"]),
     ("mimic", _robot(GOOD_AB, _joint("j2", "b", "c", body='<limit lower="-1" upper="1"/><mimic joint="j1"/>')),
      [], ["joint j2", "mimic", "copies 'j1'"]),
-    ("implausible", _robot(GOOD_AB, _joint("j2", "b", "c", body='<origin xyz="5000 0 0"/><limit lower="-1" upper="1"/>')),
+    ("implausible", _robot(GOOD_AB, _joint("j2", "b", "c", body='<origin xyz="5000 0 0"/>' + LIMIT)),
      [], ["implausible", "metres"]),
     ("not-utf8", b'<robot name="\xff"/>', [], ["not UTF-8"]),
 ]
@@ -442,6 +484,12 @@ def test_refusals_are_one_line_with_exit_2(tmp_path, capsys, text, args, fragmen
     for fragment in fragments:
         assert fragment in lines[0]
     assert not (tmp_path / "generated").exists()
+
+
+@pytest.mark.parametrize("raw, name", [("ur5", "ur5"), ("my-arm 2", "my_arm_2"), ("2dof", "robot_2dof"),
+                                       ("class", "class_robot"), ("  ", "robot"), ("q", "q_robot")])
+def test_robot_names_become_identifiers(raw, name):
+    assert sanitise_name(raw) == name
 
 
 def test_mimic_finger_off_the_chain_is_ignored_but_refused_on_it():

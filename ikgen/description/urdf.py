@@ -150,6 +150,14 @@ class _Urdf:
         return value.strip()
 
 
+def _listing(names, limit=12):
+    """'a, b, c' - at most ``limit`` names, so that the error stays one readable line."""
+    names = list(names)
+    if len(names) <= limit:
+        return ", ".join(names)
+    return ", ".join(names[:limit]) + f", ... ({len(names) - limit} more)"
+
+
 def sanitise_name(text) -> str:
     """A robot name usable as a Python identifier and module name."""
     name = re.sub(r"[^A-Za-z0-9_]", "_", text.strip())
@@ -250,7 +258,7 @@ class _Tree:
     def check_link(self, name, field, error):
         if name not in self.links:
             names = sorted(self.links, key=lambda n: self.links[n].line)
-            raise error(field, f"no link named '{name}'{did_you_mean(name, names)}; links: {', '.join(names)}")
+            raise error(field, f"no link named '{name}'{did_you_mean(name, names)}; links: {_listing(names)}")
 
     def path(self, base, tip, error):
         """Joint names from ``base`` down to ``tip``."""
@@ -258,7 +266,7 @@ class _Tree:
         while link != base:
             if link not in self.parent_joint:
                 raise error("tip", f"link '{tip}' is not below the base link '{base}'; choose a tip "
-                            f"among the links under it ({', '.join(self.leaves_below(base)) or 'none'}) "
+                            f"among the leaves under it ({_listing(self.leaves_below(base)) or 'none'}) "
                             "or another base", self.links[tip])
             joint = self.parent_joint[link]
             joints.append(joint)
@@ -320,6 +328,10 @@ def _limits(u, element, field, kind):
             raise u.error(f"{field} limit", f"<limit> has no '{attr}' attribute; {hint}", limit)
         values.append(u.number(text, f"{field} limit {attr}", limit))
     lower, upper = values
+    if lower == upper == 0:
+        raise u.error(f"{field} limit", "lower = upper = 0 leaves the joint no range (some exporters write this "
+                      "for 'not set'); give the real limits" + (", use type=\"continuous\" for a joint that "
+                      "turns without limit" if kind == "revolute" else "") + " or type=\"fixed\"", limit)
     if not lower < upper:
         raise u.error(f"{field} limit", f"lower limit {lower:g} must be less than upper limit {upper:g}"
                       + ("; use type=\"fixed\" for a joint that does not move" if lower == upper else ""), limit)
@@ -398,11 +410,11 @@ def load_urdf(path, base=None, tip=None, name=None, description=None, _reference
         leaves = tree.leaves_below(base)
         if not leaves:
             raise error("base", f"link '{base}' has no links below it; choose another base ({hint['base']})",
-                          tree.links[base])
+                        tree.links[base])
         if len(leaves) > 1:
             raise error("tip", f"the chain is ambiguous: {len(leaves)} leaf links below '{base}' "
-                          f"({', '.join(leaves)}); pass {hint['tip']} to choose the tool link (and "
-                          f"{hint['base']} for another base than '{base}')")
+                        f"({_listing(leaves)}); pass {hint['tip']} to choose the tool link (and "
+                        f"{hint['base']} for another base than '{base}')")
         tip = leaves[0]
     else:
         tree.check_link(tip, "tip", error)
@@ -412,10 +424,14 @@ def load_urdf(path, base=None, tip=None, name=None, description=None, _reference
     joints, chain = _chain(u, tree, joint_names)
     if not joints:
         raise error("tip", f"the chain '{base}' -> '{tip}' has only fixed joints ({', '.join(joint_names)}); "
-                      "there is nothing to solve for")
+                    "there is nothing to solve for")
     robot_name = robot.attrib.get("name", "").strip()
     if name is None:
         name = sanitise_name(robot_name or os.path.splitext(os.path.basename(path))[0])
+    elif sanitise_name(name) != name:
+        raise u.error("name", f"'{name}' is not a valid robot name; use letters, digits and _ (not starting "
+                      f"with a digit, not a Python keyword or a name the generated code uses), e.g. "
+                      f"'{sanitise_name(name)}'")
     if description is None:
         description = f"URDF robot '{robot_name}', chain {base} -> {tip}."
     return RobotSpec(name=name, source=source, form="urdf", joints=joints, task="pose", chain=chain,

@@ -243,8 +243,10 @@ class TracIK:
         self.limits_as_parsed = (lo.tolist(), hi.tolist())
         if np.max(np.abs(lo - robot.lower)) > 1e-6 or np.max(np.abs(hi - robot.upper)) > 1e-6:
             # pytracik misreads some URDF limits (the Panda's come back as 0); give it the URDF's own
-            ctx["notes"].append(f"pytracik parsed the joint limits of {robot.name} as lower={np.round(lo, 4).tolist()} "
+            note = (f"pytracik parsed the joint limits of {robot.name} as lower={np.round(lo, 4).tolist()} "
                                 f"upper={np.round(hi, 4).tolist()}; the URDF limits were set with set_joint_limits")
+            if note not in ctx["notes"]:
+                ctx["notes"].append(note)
             pytracik.set_joint_limits(self.solver, list(robot.lower), list(robot.upper))
 
         def fk(q):
@@ -702,8 +704,9 @@ def main(argv=None):
                 "loop ignores joint limits; the '+ clamp' row clips q to the limits after each step (which stalls "
                 "the loop at the limits: it has no projection-aware step).")
     report.line("- pytracik: the same URDF, Speed mode, eps 1e-5 (its default; TRAC-IK's own check, so the 1e-9 column "
-                "cannot pass); with the default 5 ms timeout it returns after ~4 ms even when it succeeds, with 1 ms "
-                "in a few hundred µs (seen on this machine; the row with timeout 1 ms shows it).")
+                "cannot pass). Its times on this machine are odd: many calls that succeed still return only after "
+                "~4 ms (UR5 with the 5 ms timeout, the Panda even with a 1 ms timeout), where BENCHMARK.md measured "
+                "medians of 250-360 µs; the row with timeout 1 ms is there to show it.")
     report.line("- naive baselines: the LM loop of ikgen.runtime.loop ported to numpy (max_iter 500, 50 restarts, "
                 "tol 1e-10), with FK+J from sympy.lambdify of ikgen's model, or from central differences (h=1e-6) "
                 "of the generated FK kernel.")

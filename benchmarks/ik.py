@@ -40,6 +40,7 @@ import _common  # noqa: F401  (before numpy: pins BLAS threads to 1)
 import numpy as np
 
 import ikgen
+from ikgen.progress import Progress
 from ikgen.runtime.lie import rotation_error, rotation_log_np
 
 ROOT = _common.ROOT
@@ -558,8 +559,8 @@ class FiniteDiffBaseline(_Baseline):
         return fkj
 
 
-def run_solver(cls, robot, ctx, n):
-    """-> (row dict) or raises Unavailable."""
+def run_solver(cls, robot, ctx, n, quiet=False):
+    """-> (row dict) or raises Unavailable. A progress bar on a terminal (never in the timed call)."""
     solver = cls(robot, ctx)
     solver.ctx = dict(ctx, **ctx["warm"])  # warm-up on problems outside the measured set
     for k in range(len(ctx["warm"]["targets"])):
@@ -567,15 +568,18 @@ def run_solver(cls, robot, ctx, n):
     solver.ctx = ctx
     answers, times, iters = [], [], []
     clock = time.perf_counter
-    for k in range(n):
-        args = solver.prep(k)
-        t0 = clock()
-        raw = solver.call(*args)
-        t1 = clock()
-        q, it = solver.post(raw)
-        answers.append(q)
-        times.append(t1 - t0)
-        iters.append(it)
+    with Progress(f"{robot.name}: {cls.label}", enabled=not quiet) as progress:
+        for k in range(n):
+            if k % 25 == 0:
+                progress(k, n)
+            args = solver.prep(k)
+            t0 = clock()
+            raw = solver.call(*args)
+            t1 = clock()
+            q, it = solver.post(raw)
+            answers.append(q)
+            times.append(t1 - t0)
+            iters.append(it)
     return summarise(robot, ctx["targets"][:n], answers, times, iters)
 
 
@@ -620,6 +624,7 @@ def main(argv=None):
                     help="problems for the naive baselines on the robots other than the UR5, Panda and "
                          "planar 2R (default 100: they are slow); on those three they get --n")
     ap.add_argument("--out", default=None, help="results folder (default benchmarks/results)")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
     n = args.n
 
@@ -649,7 +654,7 @@ def main(argv=None):
         for cls in solvers:
             count = min(args.baseline_n, n) if issubclass(cls, _Baseline) and name not in PEER_ROBOTS else n
             try:
-                row = run_solver(cls, robot, ctx, count)
+                row = run_solver(cls, robot, ctx, count, quiet=args.quiet)
                 row["n"] = count
             except Unavailable as exc:
                 msg = f"{cls.label} on {name}: skipped: {exc}"

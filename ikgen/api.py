@@ -41,13 +41,18 @@ def _source_label(path, out_dir):
     return rel.replace(os.sep, "/") if not rel.startswith("..") else os.path.basename(path)
 
 
-def render(path, out_dir="generated", base=None, tip=None):
-    """(spec, text of the generated module) for a robot file; nothing is written."""
+def render(path, out_dir="generated", base=None, tip=None, stage=None):
+    """(spec, text of the generated module) for a robot file; nothing is written.
+    ``stage(name)`` is told when each step starts (for progress on large robots)."""
+    stage = stage or (lambda name: None)
+    stage("parsing")
     spec = read_spec(path, base=base, tip=tip)  # before importing sympy: a bad file fails in ~0.1 s
+    stage("deriving FK and Jacobian (sympy)")
     from ikgen.codegen.render import render_module
     from ikgen.symbolic.model import build_model
 
     model = build_model(spec)
+    stage("CSE and printing kernels")
     return spec, render_module(spec, model, _source_label(path, out_dir))
 
 
@@ -67,9 +72,10 @@ def build(paths, out_dir="generated", base=None, tip=None, progress=None):
         paths = [paths]
     rendered, names = [], {}
     for i, path in enumerate(paths):
-        if progress:
-            progress(i, len(paths), os.fspath(path))
-        spec, text = render(path, out_dir, base=base, tip=tip)
+        def stage(name, i=i, path=path):
+            if progress:
+                progress(i, len(paths), f"{os.fspath(path)}: {name}")
+        spec, text = render(path, out_dir, base=base, tip=tip, stage=stage)
         if spec.name in names:
             raise DescriptionError(os.fspath(path), "name", f"'{spec.name}' is also the name of {names[spec.name]}; "
                                    "generated modules are named after the robot, so names must differ")

@@ -163,7 +163,7 @@ def _target_from_args(robot, args):
 def _cmd_build(args):
     from ikgen.progress import Progress
 
-    with Progress("build", enabled=not args.quiet and len(args.files) > 1) as progress:
+    with Progress("build", enabled=not args.quiet) as progress:
         results = ikgen.build(args.files, out_dir=args.out, base=args.base, tip=args.tip, progress=progress)
     if not args.quiet:
         for r in results:

@@ -304,7 +304,9 @@ def test_build_reports_progress_per_file(tmp_path, monkeypatch, capsys):
     calls = []
     ikgen.build(["robots/planar2r.yaml", "robots/ur5.yaml"], out_dir=str(tmp_path),
                 progress=lambda i, n, path: calls.append((i, n, path)))
-    assert calls == [(0, 2, "robots/planar2r.yaml"), (1, 2, "robots/ur5.yaml")]
+    stages = ["parsing", "deriving FK and Jacobian (sympy)", "CSE and printing kernels"]
+    assert calls == [(i, 2, f"{path}: {stage}") for i, path in enumerate(["robots/planar2r.yaml", "robots/ur5.yaml"])
+                     for stage in stages]
     tty = _Tty()
     monkeypatch.setattr(sys, "stderr", tty)
     assert main(["build", "robots/planar2r.yaml", "robots/ur5.yaml", "--out", str(tmp_path)]) == 0

@@ -162,3 +162,12 @@ def test_cli_solves_a_full_pose_given_as_quaternion(ur5, rng):
     proc = run_cli("solve", "robots/planar2r.yaml", "--target", "1", "1", "--all", "--json")
     assert proc.returncode == 0, proc.stderr
     assert len(json.loads(proc.stdout)["solutions"]) == 2
+
+
+def test_batch_with_progress_runs_in_chunks_and_gives_the_same_answers(planar2r, rng):
+    targets = np.array([planar2r.fk(planar2r.random_q(rng)) for _ in range(5000)])
+    calls = []
+    chunked = planar2r.ik_batch(targets, progress=lambda done, total: calls.append((done, total)))
+    whole = planar2r.ik_batch(targets)
+    assert calls == [(0, 5000), (4096, 5000), (5000, 5000)]
+    assert np.array_equal(chunked.q, whole.q) and chunked.converged.all()

@@ -330,12 +330,14 @@ class Robot:
 
     def ik_batch(self, targets, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
                  weights=None, frame="base", damping=0.1, step_max=3.0, attempt_iter=50,
-                 threads=None) -> BatchResult:
+                 threads=None, progress=None) -> BatchResult:
         """Solve many independent problems in parallel over the machine's cores (numba prange).
 
         targets: (N, 4, 4) or (N, 3) for pose robots, (N, m) otherwise; q0: None, (n,) or (N, n).
         Problem i seeds its restarts with seed + i, so answers are identical for any thread count.
-        threads: numba threads to use (default: all). Options as for :meth:`ik` (no timeout)."""
+        threads: numba threads to use (default: all). progress: optional callable(done, total),
+        e.g. ``ikgen.progress.Progress("ik")``; the batch then runs in chunks of 4096 problems.
+        Options as for :meth:`ik` (no timeout)."""
         params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
                                         attempt_iter, None)
         target_arr, w = self._targets(targets, weights)
@@ -353,7 +355,17 @@ class Robot:
                                            f"{numba.config.NUMBA_NUM_THREADS}, found {_short(threads)}")
                 numba.set_num_threads(threads)
             try:
-                self.module.solve_batch_into(target_arr, q0_arr, w, params, iparams, q_out, info)
+                step = 4096 if progress else count
+                for start in range(0, count, step):
+                    if progress:
+                        progress(start, count)
+                    stop = min(start + step, count)
+                    chunk = iparams.copy()
+                    chunk[3] = iparams[3] + start  # problem i still seeds with seed + i
+                    self.module.solve_batch_into(target_arr[start:stop], q0_arr[start:stop], w, params, chunk,
+                                                 q_out[start:stop], info[start:stop])
+                if progress:
+                    progress(count, count)
             finally:
                 numba.set_num_threads(previous)
         return BatchResult(q=q_out, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),

@@ -242,35 +242,7 @@ def test_planar_fk_form_matches_a_dh_chain(name, links):
         np.testing.assert_allclose(robot.points(q)[-1], T[:2, 3], rtol=0, atol=1e-12)
 
 
-# -- (c) Jacobian == central differences of the generated FK, every robot ---------------------------
-def _vee(W):
-    return np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]]) / 2.0
-
-
-def finite_difference_jacobian(robot, q, h=1e-6):
-    cols = []
-    for i in range(robot.dof):
-        dq = np.zeros(robot.dof)
-        dq[i] = h
-        Fp, Fm = robot.fk(q + dq), robot.fk(q - dq)
-        if robot.task == "pose":
-            dT = (Fp - Fm) / (2 * h)
-            R = robot.fk(q)[:3, :3]
-            cols.append(np.concatenate([dT[:3, 3], _vee(dT[:3, :3] @ R.T)]))
-        else:
-            cols.append((Fp - Fm) / (2 * h))
-    return np.column_stack(cols)
-
-
-@pytest.mark.parametrize("path", ROBOT_FILES, ids=_ids(ROBOT_FILES))
-def test_jacobian_matches_finite_differences(path):
-    robot = _robot(path)
-    rng = np.random.default_rng(5)
-    for _ in range(10):
-        q = robot.random_q(rng)
-        J = robot.jacobian(q)
-        assert J.shape == (robot.task_dim, robot.dof)
-        np.testing.assert_allclose(J, finite_difference_jacobian(robot, q), rtol=0, atol=1e-8)
+# -- (c) the Jacobian against central differences is in tests/test_kernels.py, for every robot -----
 
 
 # -- (d) random DH chains built through ikgen.api.build ----------------------------------------------

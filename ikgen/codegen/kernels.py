@@ -21,7 +21,9 @@ class KernelSpec:
 def _plan(name, args, doc, outputs):
     """outputs: [(store target, sympy expr)]; exact zeros and constants are stored directly."""
     exprs = [sp.sympify(e) for _, e in outputs]
-    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_x"), order="canonical")
+    # order="none" keeps the outputs' own (deterministic) order; "canonical" re-sorts every
+    # subexpression and took 8x longer on 12-joint chains for the same operation count.
+    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_x"), order="none")
     ops = sum(sp.count_ops(e) for _, e in temps) + sum(sp.count_ops(e) for e in reduced)
     return KernelSpec(name=name, args=args, doc=doc,
                       temps=[(str(s), to_code(e)) for s, e in temps],

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import ast
 import math
+import operator
 
 from ikgen.errors import ExpressionError
 
@@ -189,7 +190,19 @@ def _snippet(node, limit=40):
     return out if len(out) <= limit else out[:limit - 3] + "..."
 
 
-class _FloatBuilder(Builder):
+class ArithmeticBuilder(Builder):
+    """Combines values with Python's own operators (floats and sympy expressions alike)."""
+
+    _BINARY = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv, "**": operator.pow}
+
+    def binop(self, op, left, right):
+        return self._BINARY[op](left, right)
+
+    def unop(self, op, operand):
+        return -operand if op == "-" else operand
+
+
+class _FloatBuilder(ArithmeticBuilder):
     """Evaluates a checked expression to a float (limits, numeric parameters)."""
 
     _FUNCS = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "asin": math.asin, "acos": math.acos,
@@ -207,19 +220,6 @@ class _FloatBuilder(Builder):
     def call(self, func, args):
         return self._FUNCS[func](*args)
 
-    def binop(self, op, left, right):
-        if op == "+":
-            return left + right
-        if op == "-":
-            return left - right
-        if op == "*":
-            return left * right
-        if op == "/":
-            return left / right
-        return left ** right
-
-    def unop(self, op, operand):
-        return -operand if op == "-" else operand
 
 
 CONSTANT_HINT = "a number, a parameter or pi (joint variables are not allowed here)"

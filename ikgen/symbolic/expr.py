@@ -3,13 +3,13 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ikgen.description.expr import Builder, parse_expression
+from ikgen.description.expr import ArithmeticBuilder, parse_expression
 
 _FUNCS = {"sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos, "atan": sp.atan,
           "atan2": sp.atan2, "sqrt": sp.sqrt, "exp": sp.exp, "log": sp.log}
 
 
-class SympyBuilder(Builder):
+class SympyBuilder(ArithmeticBuilder):
     def __init__(self, symbols):
         self.symbols = symbols
 
@@ -24,20 +24,6 @@ class SympyBuilder(Builder):
 
     def call(self, func, args):
         return _FUNCS[func](*args)
-
-    def binop(self, op, left, right):
-        if op == "+":
-            return left + right
-        if op == "-":
-            return left - right
-        if op == "*":
-            return left * right
-        if op == "/":
-            return left / right
-        return left ** right
-
-    def unop(self, op, operand):
-        return -operand if op == "-" else operand
 
 
 def to_sympy(text, symbols):

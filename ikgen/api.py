@@ -96,7 +96,7 @@ def check(paths=None, out_dir="generated", rebuild=False, robots_dir="robots"):
     Fast by default (no sympy): compares each file's header hashes with the robot file's spec,
     this ikgen's generator and runtime, and its own body. ``rebuild=True`` regenerates in
     memory and compares bytes."""
-    from ikgen.codegen.render import body_sha256, generator_sha256, parse_header, split_body
+    from ikgen.codegen.header import body_sha256, generator_sha256, parse_header, split_body
     from ikgen.runtime import RUNTIME_SHA256
 
     all_robots = paths is None
@@ -164,7 +164,7 @@ def _module_name(path):
 
 def import_generated(path):
     """Import a generated module file, checking it was not edited by hand. -> module"""
-    from ikgen.codegen.render import body_sha256, parse_header, split_body
+    from ikgen.codegen.header import body_sha256, parse_header, split_body
 
     path = os.fspath(path)
     try:
@@ -209,7 +209,7 @@ def load(path, base=None, tip=None):
     path = os.fspath(path)
     if path.endswith(".py"):
         return import_generated(path).robot
-    from ikgen.codegen.render import generator_sha256
+    from ikgen.codegen.header import generator_sha256
     from ikgen.runtime import RUNTIME_SHA256
 
     spec = read_spec(path, base=base, tip=tip)

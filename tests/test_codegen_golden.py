@@ -97,3 +97,16 @@ def test_generated_module_is_marked_and_imports_no_sympy():
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=dict(os.environ, PYTHONPATH=ROOT),
                          capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+def test_importing_a_hand_edited_module_directly_fails_with_one_clear_error(tmp_path):
+    package = tmp_path / "generated"
+    package.mkdir()
+    (package / "__init__.py").write_text("")
+    text = open(os.path.join(ROOT, "generated", "planar2r.py")).read()
+    (package / "planar2r.py").write_text(text.replace("mu_out[0] = ", "mu_out[0] = 1.01 * ", 1))
+    proc = subprocess.run([sys.executable, "-c", "from generated import planar2r"], cwd=tmp_path,
+                          env=dict(os.environ, PYTHONPATH=str(tmp_path) + os.pathsep + ROOT),
+                          capture_output=True, text=True)
+    assert proc.returncode != 0
+    assert "StaleGeneratedError" in proc.stderr and "was edited by hand" in proc.stderr

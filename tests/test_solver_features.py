@@ -6,7 +6,6 @@ import math
 import os
 
 import numpy as np
-import pytest
 
 import ikgen
 from conftest import GENERATED, ROBOTS, run_cli

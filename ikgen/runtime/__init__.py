@@ -27,9 +27,18 @@ def _runtime_sha256() -> str:
 RUNTIME_SHA256 = _runtime_sha256()
 
 
-def check_runtime(module_sha256: str, module_name: str, source: str) -> None:
-    """Raise StaleGeneratedError when a generated module was built against another runtime."""
+def check_module(path: str, module_sha256: str, source: str) -> None:
+    """Raise StaleGeneratedError when the generated module at ``path`` was edited by hand or was
+    built against another runtime (run by every generated module as it is imported: ~0.1 ms)."""
+    from ikgen.codegen.header import body_sha256, parse_header, split_body
+
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    header = parse_header(text)
+    if header is None or body_sha256(split_body(text)) != header["body"]:
+        raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); "
+                                  f"regenerate it: ikgen build {source}")
     if module_sha256 != RUNTIME_SHA256:
         raise StaleGeneratedError(
-            f"{module_name}: generated for another ikgen runtime (runtime-sha256 {module_sha256[:12]}, "
+            f"{path}: generated for another ikgen runtime (runtime-sha256 {module_sha256[:12]}, "
             f"this ikgen has {RUNTIME_SHA256[:12]}); regenerate it: ikgen build {source}")

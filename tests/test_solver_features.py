@@ -170,3 +170,11 @@ def test_batch_with_progress_runs_in_chunks_and_gives_the_same_answers(planar2r,
     whole = planar2r.ik_batch(targets)
     assert calls == [(0, 5000), (4096, 5000), (5000, 5000)]
     assert np.array_equal(chunked.q, whole.q) and chunked.converged.all()
+
+
+def test_ik_all_with_a_position_only_target_leaves_orientation_free(ur5, rng):
+    p = ur5.fk(ur5.random_q(rng))[:3, 3]
+    solutions = ur5.ik_all(p, attempts=32)
+    assert len(solutions) >= 2  # a position alone has a continuum of solutions: several distinct ones
+    for s in solutions:
+        assert np.linalg.norm(ur5.fk(s.q)[:3, 3] - p) < 1e-9

@@ -426,7 +426,7 @@ class Robot:
         starts = np.array([self.random_q(rng) for _ in range(attempts)])
         batch = self.ik_batch(np.repeat(target_arr[None], attempts, axis=0), q0=starts, tol=tol, seed=seed,
                               max_restarts=0, max_iter=max_iter or 100, frame=frame,
-                              weights=None if weights is None else w)
+                              weights=w)  # w carries the mask of a position-only target
         found = []
         for i in np.flatnonzero(batch.converged):
             q = batch.q[i]

@@ -157,6 +157,19 @@ def _arm_axes(fig, spec, dim):
     return fig.add_subplot(spec)
 
 
+def _scene(robot, qs, target):
+    """Points of every configuration in ``qs``, their dimension, the base, the target position
+    and the half-width of the axes (reach, grown to include the target, plus 5 %)."""
+    all_pts = [_points(robot, q) for q in qs]
+    dim = all_pts[0].shape[1]
+    base = all_pts[0][0]
+    target_p = target_position(robot, target, dim)
+    reach = _reach(robot, extra_q=qs)
+    if target_p is not None:
+        reach = max(reach, float(np.linalg.norm(target_p - base)))
+    return all_pts, dim, base, target_p, 1.05 * reach
+
+
 def _frame_axes(ax, base, reach, dim, title):
     lo, hi = base - reach, base + reach
     ax.set_xlim(lo[0], hi[0])
@@ -237,14 +250,7 @@ def solve_figure(result, robot, target, error_panel=True, tol=None):
     at +-reach with a grid; 3-D view for spatial arms. With ``error_panel`` a second panel shows
     the task error per iteration on a log scale (``tol`` draws the tolerance line)."""
     hist, errors = _history(result)
-    all_pts = [_points(robot, q) for q in hist]
-    dim = all_pts[0].shape[1]
-    base = all_pts[0][0]
-    target_p = target_position(robot, target, dim)
-    reach = _reach(robot, extra_q=hist)
-    if target_p is not None:
-        reach = max(reach, float(np.linalg.norm(target_p - base)))
-    reach *= 1.05
+    all_pts, dim, base, target_p, reach = _scene(robot, hist, target)
     fig = _figure((11, 5) if error_panel else (6, 6))
     grid = fig.add_gridspec(1, 2 if error_panel else 1, width_ratios=[1, 1] if error_panel else None)
     ax = _arm_axes(fig, grid[0, 0], dim)
@@ -268,18 +274,13 @@ def error_figure(result, tol=None):
 
 def configuration_figure(robot, q, target=None):
     """One configuration ``q`` of ``robot``: links, joints, base (and the target when given)."""
-    pts = _points(robot, q)
-    dim = pts.shape[1]
-    target_p = target_position(robot, target, dim)
-    reach = _reach(robot, extra_q=[q])
-    if target_p is not None:
-        reach = max(reach, float(np.linalg.norm(target_p - pts[0])))
+    (pts,), dim, base, target_p, reach = _scene(robot, [q], target)
     fig = _figure((6, 6))
     ax = _arm_axes(fig, fig.add_gridspec(1, 1)[0, 0], dim)
     _draw_arm(ax, pts)
     _draw_markers(ax, pts[0], target_p)
     values = ", ".join(f"{n}={v:.3g}" for n, v in zip(robot.joint_names, np.asarray(q, dtype=float)))
-    _frame_axes(ax, pts[0], reach * 1.05, dim, f"{robot.name}: {values}")
+    _frame_axes(ax, base, reach, dim, f"{robot.name}: {values}")
     return fig
 
 
@@ -337,13 +338,7 @@ def animate(result, robot, target, path, fps=2, dpi=80):
         import PIL  # noqa: F401
     except ImportError:
         raise IkgenError(MISSING) from None
-    all_pts = [_points(robot, q) for q in hist]
-    dim = all_pts[0].shape[1]
-    base = all_pts[0][0]
-    target_p = target_position(robot, target, dim)
-    reach = _reach(robot, extra_q=hist)
-    if target_p is not None:
-        reach = max(reach, float(np.linalg.norm(target_p - base)))
+    all_pts, dim, base, target_p, reach = _scene(robot, hist, target)
     fig = _figure((5, 5))
     ax = _arm_axes(fig, fig.add_gridspec(1, 1)[0, 0], dim)
     writer = PillowWriter(fps=fps)
@@ -353,7 +348,7 @@ def animate(result, robot, target, path, fps=2, dpi=80):
                 ax.cla()
                 _draw_iterates(ax, all_pts, upto=i)
                 _draw_markers(ax, base, target_p)
-                _frame_axes(ax, base, reach * 1.05, dim,
+                _frame_axes(ax, base, reach, dim,
                             f"{robot.name}: iterate {i}/{len(all_pts) - 1}, error {errors[i]:.2g}")
                 writer.grab_frame()
     except OSError as exc:

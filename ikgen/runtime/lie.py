@@ -152,7 +152,9 @@ def vector_residual(F, target, frame, J, e, weights, work):
 
 @numba.njit
 def pose_target_ok(T):
-    """A finite (4, 4) with an orthonormal rotation of det +1 (to 1e-6) and last row [0, 0, 0, 1]."""
+    """A finite (4, 4) with an orthonormal rotation of det +1 (to 1e-6) and last row [0, 0, 0, 1]
+    (to 1e-12). The one definition of a valid pose target: the jitted entry points and the
+    Python facade both use it, so the fast path and the validating path agree."""
     for i in range(4):
         for j in range(4):
             if not math.isfinite(T[i, j]):
@@ -164,7 +166,8 @@ def pose_target_ok(T):
                 return False
     det = (T[0, 0] * (T[1, 1] * T[2, 2] - T[1, 2] * T[2, 1]) - T[0, 1] * (T[1, 0] * T[2, 2] - T[1, 2] * T[2, 0])
            + T[0, 2] * (T[1, 0] * T[2, 1] - T[1, 1] * T[2, 0]))
-    return det > 0.0 and T[3, 0] == 0.0 and T[3, 1] == 0.0 and T[3, 2] == 0.0 and T[3, 3] == 1.0
+    return (det > 0.0 and abs(T[3, 0]) <= 1e-12 and abs(T[3, 1]) <= 1e-12 and abs(T[3, 2]) <= 1e-12
+            and abs(T[3, 3] - 1.0) <= 1e-12)
 
 
 @numba.njit

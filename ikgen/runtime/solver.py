@@ -13,6 +13,7 @@ import numba
 import numpy as np
 
 from ikgen.errors import SolverInputError, did_you_mean
+from ikgen.runtime import lie as _lie
 from ikgen.runtime import loop as _loop
 
 METHODS = {"newton": _loop.NEWTON, "dls": _loop.DLS}
@@ -368,9 +369,7 @@ class Robot:
                     progress(count, count)
             finally:
                 numba.set_num_threads(previous)
-        return BatchResult(q=q_out, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),
-                           restarts=info[:, 2].astype(np.int64), error=info[:, 3].copy(),
-                           position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy())
+        return BatchResult(**_batch_fields(q_out, info))
 
     def ik_path(self, targets, q0, max_step=0.5, method="dls", tol=1e-10, max_iter=None, max_restarts=None,
                 seed=0, weights=None, frame="base", damping=0.1, step_max=3.0, attempt_iter=50) -> PathResult:
@@ -408,9 +407,7 @@ class Robot:
             if restarted or np.max(np.abs(delta)) > max_step:
                 jumps.append(k)
             previous = q_out[k].copy()
-        return PathResult(q=q_out, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),
-                          restarts=info[:, 2].astype(np.int64), error=info[:, 3].copy(),
-                          position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy(), jumps=jumps)
+        return PathResult(**_batch_fields(q_out, info), jumps=jumps)
 
     def ik_all(self, target, attempts=64, seed=0, tol=1e-10, weights=None, frame="base",
                distinct_tol=1e-6, max_iter=None) -> list:
@@ -489,6 +486,14 @@ class PathResult(BatchResult):
 
 
 STATUS_NAMES = _loop.STATUS_NAMES
+
+
+def _batch_fields(q_out, info):
+    """BatchResult fields from the loop's (N, n) answers and (N, 8) info rows."""
+    return dict(q=q_out, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),
+                restarts=info[:, 2].astype(np.int64), error=info[:, 3].copy(),
+                position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy())
+
 _OPTIONS_MEMO = {}
 DLS_MAX_ITER = 5000
 DLS_MAX_RESTARTS = 500
@@ -496,20 +501,9 @@ DLS_MAX_RESTARTS = 500
 
 @numba.njit(cache=True)
 def _poses_ok(T):
-    """True when every (4, 4) in T (N, 4, 4) has an orthonormal rotation with det +1 (to 1e-6)
-    and the last row [0, 0, 0, 1]."""
+    """True when every (4, 4) in T (N, 4, 4) is a valid pose target (see lie.pose_target_ok)."""
     for k in range(T.shape[0]):
-        for i in range(3):
-            for j in range(3):
-                s = T[k, 0, i] * T[k, 0, j] + T[k, 1, i] * T[k, 1, j] + T[k, 2, i] * T[k, 2, j]
-                if abs(s - (1.0 if i == j else 0.0)) > 1e-6:
-                    return False
-        det = (T[k, 0, 0] * (T[k, 1, 1] * T[k, 2, 2] - T[k, 1, 2] * T[k, 2, 1])
-               - T[k, 0, 1] * (T[k, 1, 0] * T[k, 2, 2] - T[k, 1, 2] * T[k, 2, 0])
-               + T[k, 0, 2] * (T[k, 1, 0] * T[k, 2, 1] - T[k, 1, 1] * T[k, 2, 0]))
-        if det < 0.0:
-            return False
-        if abs(T[k, 3, 0]) > 1e-12 or abs(T[k, 3, 1]) > 1e-12 or abs(T[k, 3, 2]) > 1e-12 or abs(T[k, 3, 3] - 1.0) > 1e-12:
+        if not _lie.pose_target_ok(T[k]):
             return False
     return True
 

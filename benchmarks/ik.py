@@ -142,9 +142,11 @@ class IkgenRaw:
     def __init__(self, robot, ctx):
         self.robot, self.ctx = robot, ctx
         self.params, self.iparams = robot._options("dls", 1e-10, None, None, 0, "base", 0.1, 3.0, 50, None)
-        self.weights = robot._target(ctx["targets"][0], None)[1]
+        self.params = self.params.copy()
+        self.params[4:] = robot._target(ctx["targets"][0], None)[1]  # the task weights (a position-only mask)
         self.q_out = np.empty(robot.dof)
-        self.info = np.empty(8)
+        self.ws = np.empty(robot.module.WORKSPACE_SIZE)  # ws[:8] receives the info vector
+        self.info = self.ws[:8]
         self.hist = np.empty((0, robot.dof + 1))
         self.solve_into = robot.module.solve_into
 
@@ -152,7 +154,7 @@ class IkgenRaw:
         return self.ctx["targets"][k], self.ctx["starts"][k]  # rows of C-contiguous arrays
 
     def call(self, target, q0):
-        self.solve_into(target, q0, self.weights, self.params, self.iparams, self.q_out, self.info, self.hist)
+        self.solve_into(target, q0, self.params, self.iparams, self.q_out, self.ws, self.hist)
 
     def post(self, _):
         return self.q_out.copy(), int(self.info[1])

@@ -98,13 +98,12 @@ starts = rng.uniform(robot.lower, robot.upper, size=(count, n))
 targets = [robot.fk(q) for q in qt]
 from ikgen.runtime.lie import rotation_error
 params, iparams = robot._options("dls", 1e-10, None, None, 0, "base", 0.1, 3.0, 50, None)
-w = np.ones(m)
-q_out = np.empty(n); info = np.empty(8); hist = np.empty((0, n + 1))
+q_out = np.empty(n); ws = np.empty(module.WORKSPACE_SIZE); hist = np.empty((0, n + 1))
 facade, raw, ok, iters = [], [], 0, []
 clock = time.perf_counter
 for T, s in zip(targets, starts):
     a = clock(); r = robot.ik(T, q0=s); b = clock()
-    module.solve_into(T, s, w, params, iparams, q_out, info, hist)
+    module.solve_into(T, s, params, iparams, q_out, ws, hist)
     c = clock()
     facade.append(b - a); raw.append(c - b); iters.append(r.iterations)
     Fq = robot.fk(r.q)

@@ -11,6 +11,7 @@ import string
 from ikgen.codegen.header import FORMAT_VERSION, body_sha256, generator_sha256, make_header
 from ikgen.codegen.kernels import plan_kernels
 from ikgen.runtime import RUNTIME_SHA256
+from ikgen.runtime.layout import scratch_size
 
 _MODULE = string.Template('''"""$docstring"""
 import math
@@ -49,39 +50,64 @@ _runtime.check_module(__file__, RUNTIME_SHA256, SOURCE)
 
 $kernels
 
+# float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch
+WORKSPACE_SIZE = $ws_size
+_F_AT = 8
+_J_AT = 8 + $value_size
+_SCRATCH_AT = 8 + $value_size + $task_dim * $dof
+
+
+@numba.njit(inline="always")
+def _shapes_ok(target, q0, params, iparams, q_out, ws, hist):
+    """The sizes the loop indexes without bounds checks (a wrong size would read past an array)."""
+    return ($target_shape_check and q0.shape[0] == $dof and q_out.shape[0] == $dof
+            and params.shape[0] >= 4 + $task_dim and iparams.shape[0] >= 6 and ws.shape[0] >= WORKSPACE_SIZE
+            and (hist.shape[0] == 0 or hist.shape[1] == $dof + 1))
+
+
 # reassoc/contract let LLVM vectorise the loop's small dot products; no "no-NaN" assumptions,
 # so the loop's finiteness checks stay valid.
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})
-def solve_into(target, q0, weights, params, iparams, q_out, info, hist):
-    """One IK solve, all iterations and restarts in this call (see ikgen.runtime.loop).
-    target: $target_doc; q0, q_out: ($dof,); weights: ($task_dim,)."""
+def solve_into(target, q0, params, iparams, q_out, ws, hist):
+    """One IK solve, all iterations and restarts in this call, nothing allocated (see
+    ikgen.runtime.loop for params, iparams and hist). target: $target_doc; q0, q_out: ($dof,);
+    ws: float64[WORKSPACE_SIZE], reusable; ws[:8] receives the info vector."""
+    if not _shapes_ok(target, q0, params, iparams, q_out, ws, hist):
+        raise ValueError("solve_into: an array has the wrong size for this robot (see the docstring)")
+    info = ws[0:8]
     if not $target_ok(target):
         info[:] = 0.0
         info[0] = _loop.INVALID
         return
-    F = np.empty($value_shape)
-    J = np.empty(($task_dim, $dof))
-    _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, target, q0, weights, params, iparams,
-                F, J, q_out, info, hist)
+    F = ws[_F_AT:_J_AT].reshape($value_shape)
+    J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
+    _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, target, q0, params, iparams,
+                F, J, ws[_SCRATCH_AT:], q_out, info, hist)
 
 
 @numba.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
-def solve_batch_into(targets, q0s, weights, params, iparams, q_out, info_out):
+def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
     """Many solves across the machine's cores (numba prange). targets: (N, $target_shape_doc);
     q0s, q_out: (N, $dof); info_out: (N, 8). Problem i seeds its restarts with iparams[3] + i,
-    so the answers do not depend on the number of threads."""
-    for i in numba.prange(q0s.shape[0]):
-        if not $target_ok(targets[i]):
-            info_out[i, :] = 0.0
-            info_out[i, 0] = _loop.INVALID
-        else:
-            ip = iparams.copy()
+    so the answers do not depend on the number of threads. The problems run in blocks, each
+    with one work space (one allocation per block, not per problem)."""
+    count = q0s.shape[0]
+    blocks = min(count, 256)
+    hist = np.empty((0, $dof + 1))
+    for c in numba.prange(blocks):
+        ws = np.empty(WORKSPACE_SIZE)
+        ip = iparams.copy()
+        F = ws[_F_AT:_J_AT].reshape($value_shape)
+        J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
+        scratch = ws[_SCRATCH_AT:]
+        for i in range(c * count // blocks, (c + 1) * count // blocks):
+            if not $target_ok(targets[i]):
+                info_out[i, :] = 0.0
+                info_out[i, 0] = _loop.INVALID
+                continue
             ip[3] = iparams[3] + i
-            F = np.empty($value_shape)
-            J = np.empty(($task_dim, $dof))
-            hist = np.empty((0, $dof + 1))
             _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, targets[i], q0s[i],
-                        weights, params, ip, F, J, q_out[i], info_out[i], hist)
+                        params, ip, F, J, scratch, q_out[i], info_out[i], hist)
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).
@@ -143,6 +169,11 @@ def render_module(spec, model, source_label: str) -> str:
         kernels="\n\n".join(_kernel_source(k) for k in kernels),
         target_doc="(4, 4) T_base_tool" if spec.task == "pose" else f"({spec.task_dim},)",
         value_shape="(4, 4)" if spec.task == "pose" else f"({spec.task_dim},)",
+        value_size=16 if spec.task == "pose" else spec.task_dim,
+        ws_size=8 + (16 if spec.task == "pose" else spec.task_dim) + spec.task_dim * spec.dof
+        + scratch_size(spec.dof, spec.task_dim),
+        target_shape_check=("target.shape[0] == 4 and target.shape[1] == 4" if spec.task == "pose"
+                            else f"target.shape[0] == {spec.task_dim}"),
         target_shape_doc="4, 4" if spec.task == "pose" else f"{spec.task_dim}",
         residual="_lie.pose_residual" if spec.task == "pose" else "_lie.vector_residual",
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.vector_target_ok",

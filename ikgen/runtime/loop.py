@@ -3,14 +3,16 @@ end. Generated modules call :func:`solve` from their own cached entry point with
 ``fk_jacobian`` kernel and the residual of their task, so one loop serves every robot.
 
 Packed arguments (few arguments keep the Python -> numba call cheap):
-    params  float64[4]: tol, lambda0 (initial damping, relative to max diag(J^T W J)), step_max (rad or m),
-                        timeout (s of wall time for restarts; 0 = no limit; checked before each restart)
+    params  float64[4 + m]: tol, lambda0 (damping lambda = lambda0 * 1/2 |W e|^2), step_max (rad or m),
+                        timeout (s of wall time for restarts; 0 = no limit; checked before each restart),
+                        then the m task weights W (0 masks a component)
     iparams int64[6]:   method (0 newton, 1 dls), max_iter (total over restarts), max_restarts,
                         seed, frame (0 base, 1 tool; pose tasks), attempt_iter (dls: iterations per start)
     info    float64[8]: out: status, iterations, restarts, error, position error, orientation error,
-                        number of history rows written, number of DLS trial evaluations
+                        number of history rows written, number of FK + Jacobian evaluations
     hist    float64[H, n + 1]: out: every iterate q (columns 0..n-1) and its error (column n);
                         H = 0 records nothing.
+    scratch float64[scratch_size(n, m)]: work space, so that nothing is allocated per solve.
 """
 from __future__ import annotations
 
@@ -22,7 +24,8 @@ from llvmlite import ir
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from ikgen.runtime.linalg import cholesky_solve, lu_solve
+from ikgen.runtime.layout import STALL_WINDOW as _STALL_WINDOW
+from ikgen.runtime.linalg import ldl_solve, lu_solve
 
 CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE, TIMEOUT, INVALID = 0, 1, 2, 3, 4, 5, 6, 7
 STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite", "timeout",
@@ -33,8 +36,8 @@ _LAMBDA_MAX = 1e12   # relative damping beyond which a start is declared stuck
 _LAMBDA_MIN = 1e-15  # relative floor: keeps A SPD, small enough not to slow quadratic convergence
 # A start whose error fell by less than _STALL_DROP over the last _STALL_WINDOW iterations sits in
 # a local minimum (traced on the UR5: such plateaus do not recover); restart instead of waiting.
-# Scanned on 1000 UR5 problems: (3, 10%) needs 18 iterations on average, (4, 5%) 20, (6, 2%) 24.
-_STALL_WINDOW = 3
+# Scanned on 1000 UR5 problems: (3, 10%) needs 18 iterations on average, (4, 5%) 20, (6, 2%) 24
+# (the window lives in layout.py, which sizes the scratch buffer).
 _STALL_DROP = 0.1
 
 
@@ -64,13 +67,13 @@ def _clock():
 
 @numba.njit(inline="always")
 def _rand(state):
-    """splitmix64: a uniform float in [0, 1); state is a uint64[1] (deterministic per seed)."""
-    state[0] += np.uint64(0x9E3779B97F4A7C15)
-    z = state[0]
+    """splitmix64: (a uniform float in [0, 1), the next uint64 state); deterministic per seed."""
+    state = state + np.uint64(0x9E3779B97F4A7C15)
+    z = state
     z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
     z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
     z = z ^ (z >> np.uint64(31))
-    return float(z >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+    return float(z >> np.uint64(11)) * (1.0 / 9007199254740992.0), state
 
 
 @numba.njit(inline="always")
@@ -139,16 +142,72 @@ def _newton_step(J, e, weights, dq, A, b, m, n):
     return lu_solve(A, b, dq, n, 1e-12)
 
 
+@numba.njit(inline="always")
+def _normal_equations(J, e, weights, A, g, row, m, n):
+    """Lower triangle of A = J^T W^2 J and g = J^T W^2 e; returns |W e|^2. row: (n,) scratch."""
+    E = 0.0
+    for i in range(n):
+        g[i] = 0.0
+        for j in range(i + 1):
+            A[i, j] = 0.0
+    for r in range(m):  # rows outermost: independent accumulators, no serial sums
+        wr = weights[r]
+        er = wr * e[r]
+        E += er * er
+        for i in range(n):
+            row[i] = wr * J[r, i]
+        for i in range(n):
+            g[i] += row[i] * er
+            for j in range(i + 1):
+                A[i, j] += row[i] * row[j]
+    return E
+
+
+@numba.njit(inline="always")
+def _damped_solve(A, g, M, dq, dinv, lam, scale, n):
+    """dq solving (A + lam I) dq = g, raising lam while the factorisation fails (J singular at a
+    tiny error). False when even lam = _LAMBDA_MAX * scale fails."""
+    while lam < _LAMBDA_MAX * scale:
+        for i in range(n):
+            for j in range(i + 1):
+                M[i, j] = A[i, j]
+            M[i, i] += lam
+        if ldl_solve(M, g, dq, dinv, n):
+            return True
+        lam = max(10.0 * lam, 1e-12 * scale)
+    return False
+
+
+@numba.njit(inline="always")
+def _step(q, dq, step_max, n):
+    """q += dq, scaled down so that no joint moves more than step_max."""
+    big = 0.0
+    for i in range(n):
+        big = max(big, abs(dq[i]))
+    shrink = step_max / big if big > step_max else 1.0
+    for i in range(n):
+        q[i] += shrink * dq[i]
+
+
+@numba.njit(inline="always")
+def _better(within, err, have_best, best_within, best):
+    """Is an iterate better than the best so far? Within limits beats outside, then lower error."""
+    return (not have_best) or (within and not best_within) or (within == best_within and err < best)
+
+
 @numba.njit(inline="always")  # inlined into each generated entry point: the kernels become static calls
-def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, params, iparams,
-          F, J, q_out, info, hist):
+def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, iparams, F, J, scratch,
+          q_out, info, hist):
     """Solve residual(fk(q)) = 0 from q0; see the module docstring for the packed arguments.
 
     fkj(q, F, J) fills the task value F and Jacobian J at q; residual(F, target, frame, J, e,
     weights, work) fills e and returns (error, position error, orientation error).
-    The answer written to q_out is the best iterate found (within limits when one was);
-    status CONVERGED means its own FK matched the target within tol and it is within limits.
+    scratch: float64[scratch_size(n, m)] work space (nothing is allocated here, so a solve
+    called from Python costs no allocation). The answer written to q_out is the best iterate
+    found (within limits when one was); status CONVERGED means its own FK matched the target
+    within tol and it is within limits.
     """
+    weights = params[4:4 + m]
     # Inputs are checked here too, so a caller passing float64 arrays skips Python-side
     # validation; the facade turns INVALID into the precise SolverInputError.
     valid = True
@@ -171,7 +230,7 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
     tol = params[0]
     lambda0 = params[1]
     step_max = params[2]
-    timeout = params[3] if params.shape[0] > 3 else 0.0
+    timeout = params[3]
     t_start = _clock() if timeout > 0.0 else 0.0
     evals = 0
     method = iparams[0]
@@ -182,19 +241,25 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
     H = hist.shape[0]
     k = max(m, n)
 
-    q = np.empty(n)
-    qt = np.empty(n)
-    dq = np.empty(n)
-    best_q = np.empty(n)
-    e = np.empty(m)
-    g = np.empty(n)
-    jw = np.empty(n)
-    A = np.empty((n, n))
-    M = np.empty((k, k))
-    b = np.empty(2 * k)
-    work = np.empty((3, 3))
-    rng = np.empty(1, dtype=np.uint64)
-    rng[0] = np.uint64(iparams[3]) * np.uint64(0x2545F4914F6CDD1D) + np.uint64(1)
+    # work arrays: views into scratch (layout as in scratch_size)
+    q = scratch[0:n]
+    dq = scratch[n:2 * n]
+    best_q = scratch[2 * n:3 * n]
+    g = scratch[3 * n:4 * n]
+    dinv = scratch[4 * n:5 * n]
+    o = 5 * n
+    e = scratch[o:o + m]
+    o += m
+    A = scratch[o:o + n * n].reshape((n, n))
+    o += n * n
+    M = scratch[o:o + k * k].reshape((k, k))
+    o += k * k
+    b = scratch[o:o + 2 * k]
+    o += 2 * k
+    work = scratch[o:o + 9].reshape((3, 3))
+    o += 9
+    recent = scratch[o:o + _STALL_WINDOW]
+    rng = np.uint64(iparams[3]) * np.uint64(0x2545F4914F6CDD1D) + np.uint64(1)
 
     for i in range(n):
         q[i] = q0[i]
@@ -209,15 +274,15 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
     best_rot = np.inf
     best_within = False
     have_best = False
-    recent = np.empty(_STALL_WINDOW)
 
     while True:
         fkj(q, F, J)
+        evals += 1
         err, pos, rot = residual(F, target, frame, J, e, weights, work)
         attempt = 0
-        lam = -1.0
-        scale = 1.0
-        E = 0.0
+        scale = -1.0
+        mu = 1.0          # damping multiplier of this start (see below)
+        E_prev = np.inf
         while True:
             if not math.isfinite(err):
                 status = NONFINITE
@@ -228,7 +293,7 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
                 hist[rows, n] = err
                 rows += 1
             within = _within(q, n, lower, upper, continuous)
-            if (not have_best) or (within and not best_within) or (within == best_within and err < best):
+            if _better(within, err, have_best, best_within, best):
                 have_best = True
                 best = err
                 best_pos = pos
@@ -251,9 +316,15 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
                     q[i] += dq[i]
                 _project(q, n, lower, upper, continuous, False)
                 fkj(q, F, J)
+                evals += 1
                 err, pos, rot = residual(F, target, frame, J, e, weights, work)
                 continue
-            # -- damped least squares (Levenberg-Marquardt with projection onto the limits) --
+            # -- damped least squares: Levenberg-Marquardt with the damping of Chan & Lawrence
+            # (lambda = lambda0 * mu * E, E = 1/2 |W e|^2), every step taken, projected onto the limits.
+            # Damping tied to the error is heavy far from the target (gradient-like steps) and
+            # vanishes near it (Gauss-Newton, quadratic convergence), with no rejected trial
+            # evaluations: on 1000 UR5 problems 25 FK+J evaluations per solve against 43 for
+            # accept/reject LM (lambda x10 / x0.1), median 10.5 us against 15.2 us.
             if attempt >= attempt_max:
                 status = STALLED
                 break
@@ -263,61 +334,27 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
             recent[attempt % _STALL_WINDOW] = err
             attempt += 1
             total += 1
-            E = 0.0
-            for i in range(n):
-                g[i] = 0.0
-                for j in range(i + 1):
-                    A[i, j] = 0.0
-            for r in range(m):  # rows outermost: independent accumulators, no serial sums
-                wr = weights[r]
-                er = wr * e[r]
-                E += er * er
-                for i in range(n):
-                    jw[i] = wr * J[r, i]
-                for i in range(n):
-                    g[i] += jw[i] * er
-                    for j in range(i + 1):
-                        A[i, j] += jw[i] * jw[j]
-            if lam < 0.0:
+            E = _normal_equations(J, e, weights, A, g, dq, m, n)  # dq: scratch here
+            if scale < 0.0:
                 scale = 0.0
                 for i in range(n):
                     scale = max(scale, A[i, i])
                 scale = max(scale, 1e-30)
-                lam = lambda0 * scale
-            accepted = False
-            while lam < _LAMBDA_MAX * scale:
-                for i in range(n):
-                    for j in range(i + 1):
-                        M[i, j] = A[i, j]
-                    M[i, i] += lam
-                    b[i] = g[i]
-                if not cholesky_solve(M, b, dq, n):
-                    lam *= 10.0
-                    continue
-                big = 0.0
-                for i in range(n):
-                    big = max(big, abs(dq[i]))
-                shrink = step_max / big if big > step_max else 1.0
-                for i in range(n):
-                    qt[i] = q[i] + shrink * dq[i]
-                _project(qt, n, lower, upper, continuous, True)
-                fkj(qt, F, J)
-                evals += 1
-                err_t, pos_t, rot_t = residual(F, target, frame, J, e, weights, work)
-                Et = 0.0
-                for r in range(m):
-                    Et += weights[r] * weights[r] * e[r] * e[r]
-                if math.isfinite(err_t) and Et < E:
-                    accepted = True
-                    for i in range(n):
-                        q[i] = qt[i]
-                    err, pos, rot = err_t, pos_t, rot_t
-                    lam = max(lam * 0.1, _LAMBDA_MIN * scale)
-                    break
-                lam *= 10.0
-            if not accepted:
+            # An error that grew means the step overshot (e.g. the elbow flipping back and forth
+            # at a stretched-out singularity when the target is out of reach): damp harder until
+            # it falls again. Steps are still all taken; rejecting them was slower (27 against
+            # 22 iterations on 1000 UR5 problems).
+            mu = max(0.5 * mu, 1.0) if E < E_prev else 2.0 * mu
+            E_prev = E
+            lam = max(lambda0 * mu * 0.5 * E, _LAMBDA_MIN * scale)
+            if not _damped_solve(A, g, M, dq, dinv, lam, scale, n):
                 status = STALLED
                 break
+            _step(q, dq, step_max, n)
+            _project(q, n, lower, upper, continuous, True)
+            fkj(q, F, J)
+            evals += 1
+            err, pos, rot = residual(F, target, frame, J, e, weights, work)
         if status == CONVERGED or total >= max_iter or restarts >= max_restarts:
             break
         if timeout > 0.0 and _clock() - t_start > timeout:
@@ -325,9 +362,54 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, weights, pa
             break
         restarts += 1
         for i in range(n):
-            u = _rand(rng)
+            u, rng = _rand(rng)
             q[i] = lower[i] + u * (upper[i] - lower[i])
         _project(q, n, lower, upper, continuous, method == DLS)
+
+    if method == DLS and have_best and best >= tol and (status == STALLED or status == MAX_ITER):
+        # Not converged (an unreachable target, or the budget ran out): descend monotonically from
+        # the best iterate to the nearest local minimum, so the answer is the closest point found
+        # and not wherever the last start stopped. Accept/reject LM, reusing this start's budget.
+        for i in range(n):
+            q[i] = best_q[i]
+        fkj(q, F, J)
+        evals += 1
+        residual(F, target, frame, J, e, weights, work)
+        E = _normal_equations(J, e, weights, A, g, dq, m, n)
+        scale = 1e-30
+        for i in range(n):
+            scale = max(scale, A[i, i])
+        mu = 1.0
+        polish = 0
+        while total < max_iter and polish < attempt_max and mu < _LAMBDA_MAX:
+            polish += 1
+            total += 1
+            if not _damped_solve(A, g, M, dq, dinv, max(lambda0 * mu * 0.5 * E, _LAMBDA_MIN * scale), scale, n):
+                break
+            for i in range(n):
+                b[i] = q[i]  # b: the point to go back to
+            _step(q, dq, step_max, n)
+            _project(q, n, lower, upper, continuous, True)
+            fkj(q, F, J)
+            evals += 1
+            err, pos, rot = residual(F, target, frame, J, e, weights, work)
+            Et = 0.0
+            for r in range(m):
+                Et += weights[r] * weights[r] * e[r] * e[r]
+            if math.isfinite(err) and Et < E:
+                within = _within(q, n, lower, upper, continuous)
+                if _better(within, err, have_best, best_within, best):
+                    best, best_pos, best_rot, best_within = err, pos, rot, within
+                    for i in range(n):
+                        best_q[i] = q[i]
+                if err < tol or E - Et <= 1e-15 * E:
+                    break  # converged after all, or at the minimum to working precision
+                E = _normal_equations(J, e, weights, A, g, dq, m, n)
+                mu = max(0.25 * mu, 1e-6)
+            else:  # back to the last accepted point (whose A, g, E are kept), damp harder
+                for i in range(n):
+                    q[i] = b[i]
+                mu *= 8.0
 
     if have_best:
         for i in range(n):

@@ -109,8 +109,11 @@ class Robot:
         self.task_dim = module.TASK_DIM
         self.source = module.SOURCE
         self._fk_shape = (4, 4) if self.task == "pose" else (self.task_dim,)
+        self._q_shape = (self.dof,)
         self._target_shape = self._fk_shape
-        self._unit_weights = np.ones(self.task_dim)  # only ever read by the loop
+        self._ws = np.empty(module.WORKSPACE_SIZE)  # the loop's work space, reused by every ik call
+        self._info = self._ws[:8]  # the loop writes its info vector here
+        self._options_memo = {}  # per robot: params carry this robot's task weights
         self._mid_q0 = self._default_q0
         self._no_history = np.empty((0, self.dof + 1))  # zero rows: nothing is ever written
 
@@ -205,15 +208,15 @@ class Robot:
         the same options every time, and validating them costs more than a solve. The arrays are
         only read by the loop; callers that change one copy it first."""
         try:
-            return _OPTIONS_MEMO[key]
+            return self._options_memo[key]
         except KeyError:
             pass
         except TypeError:  # an unhashable option (e.g. an array as tol): validate, do not memoise
             return self._check_options(*key)
         value = self._check_options(*key)
-        if len(_OPTIONS_MEMO) > 1024:
-            _OPTIONS_MEMO.clear()
-        _OPTIONS_MEMO[key] = value
+        if len(self._options_memo) > 1024:
+            self._options_memo.clear()
+        self._options_memo[key] = value
         return value
 
     def _check_options(self, method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter,
@@ -240,7 +243,8 @@ class Robot:
         if history and max_iter + max_restarts + 1 > MAX_HISTORY_ROWS:
             raise SolverInputError(f"history: max_iter + max_restarts is {max_iter + max_restarts}; at most "
                                    f"{MAX_HISTORY_ROWS - 1} with history=True (lower max_iter)")
-        params = np.array([tol, damping, step_max, timeout or 0.0], dtype=np.float64)
+        # the loop's packed options, then the task weights (unit here; _with_weights sets others)
+        params = np.concatenate([[tol, damping, step_max, timeout or 0.0], np.ones(self.task_dim)])
         iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter],
                            dtype=np.int64)
         return params, iparams
@@ -259,38 +263,43 @@ class Robot:
         seed. timeout: wall-time budget in seconds for the restarts (None: iterations only).
         weights: (m,) per-component weights, 0 masks a component. frame: "base" or "tool", the
         frame of the pose error (and of the weights). history: keep every iterate."""
-        params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
-                                        attempt_iter, timeout, history)
+        key = (method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter, timeout, history)
+        try:  # the memo inline: this line runs at control-loop rates
+            params, iparams = self._options_memo[key]
+        except (KeyError, TypeError):
+            params, iparams = self._options(*key)
         # Fast path for control loops: C-contiguous float64 arrays of the right shape go straight to
         # the jitted call, which checks finiteness, the rotation and the limits itself (status
         # invalid_input); only then is the Python validation run, to say what was wrong.
-        if (type(target) is np.ndarray and target.dtype.char == "d" and target.shape == self._target_shape
+        if (type(target) is np.ndarray and target.dtype is _F64 and target.shape == self._target_shape
                 and target.flags.c_contiguous and weights is None):
-            target_arr, w = target, self._unit_weights
+            target_arr = target
         else:
             target_arr, w = self._target(target, weights)
+            params = _with_weights(params, w)
         if q0 is None:
             q0_arr = self._mid_q0
-        elif (type(q0) is np.ndarray and q0.dtype.char == "d" and q0.shape == (self.dof,)
+        elif (type(q0) is np.ndarray and q0.dtype is _F64 and q0.shape == self._q_shape
               and q0.flags.c_contiguous):
             q0_arr = q0
         else:
             q0_arr = self._guess(q0)
         q_out = np.empty(self.dof)
-        info = np.empty(8)
         hist = np.empty((int(iparams[1] + iparams[2] + 1), self.dof + 1)) if history else self._no_history
-        self.module.solve_into(target_arr, q0_arr, w, params, iparams, q_out, info, hist)
-        status = int(info[0])
+        ws = self._ws  # reused: the jitted call holds the GIL, so no two solves share it at once
+        self.module.solve_into(target_arr, q0_arr, params, iparams, q_out, ws, hist)
+        status, iterations, restarts, error, position_error, orientation_error, rows, _ = self._info.tolist()
         if status == _loop.INVALID:
             self._target(target, weights)
             self._guess(q0)
             raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
-        k = int(info[6])
-        return IKResult(q=q_out, converged=status == _loop.CONVERGED, status=_loop.STATUS_NAMES[status],
-                        iterations=int(info[1]), restarts=int(info[2]), error=float(info[3]),
-                        position_error=float(info[4]), orientation_error=float(info[5]),
-                        history=hist[:k, :self.dof].copy() if history else None,
-                        history_error=hist[:k, self.dof].copy() if history else None)
+        if history:
+            k = int(rows)
+            return IKResult(q_out, status == _loop.CONVERGED, _loop.STATUS_NAMES[int(status)], int(iterations),
+                            int(restarts), error, position_error, orientation_error,
+                            hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())
+        return IKResult(q_out, status == _loop.CONVERGED, _loop.STATUS_NAMES[int(status)], int(iterations),
+                        int(restarts), error, position_error, orientation_error)
 
     # -- many problems -----------------------------------------------------------------------------
     def _targets(self, targets, weights):
@@ -322,11 +331,11 @@ class Robot:
         if arr.shape != (count, self.dof):
             raise SolverInputError(f"q0: expected ({self.dof},) or ({count}, {self.dof}) joint values, "
                                    f"found shape {arr.shape}")
-        for row in arr:
-            i = _first_outside(row, self.lower, self.upper, self.continuous)
-            if i >= 0:
-                raise SolverInputError(f"q0: {self.joint_names[i]} = {row[i]:.6g} is outside its limits "
-                                       f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
+        outside = (~self.continuous) & ((arr < self.lower - 1e-12) | (arr > self.upper + 1e-12))
+        if outside.any():  # one vectorised test: a per-row loop cost 30 ms per 100,000 rows
+            k, i = np.argwhere(outside)[0]
+            raise SolverInputError(f"q0: {self.joint_names[i]} = {arr[k, i]:.6g} is outside its limits "
+                                   f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
         return np.ascontiguousarray(arr)
 
     def ik_batch(self, targets, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
@@ -342,6 +351,7 @@ class Robot:
         params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
                                         attempt_iter, None)
         target_arr, w = self._targets(targets, weights)
+        params = _with_weights(params, w)
         q0_arr = self._guesses(q0, target_arr.shape[0])
         count = target_arr.shape[0]
         q_out = np.empty((count, self.dof))
@@ -363,7 +373,7 @@ class Robot:
                     stop = min(start + step, count)
                     chunk = iparams.copy()
                     chunk[3] = iparams[3] + start  # problem i still seeds with seed + i
-                    self.module.solve_batch_into(target_arr[start:stop], q0_arr[start:stop], w, params, chunk,
+                    self.module.solve_batch_into(target_arr[start:stop], q0_arr[start:stop], params, chunk,
                                                  q_out[start:stop], info[start:stop])
                 if progress:
                     progress(count, count)
@@ -385,6 +395,7 @@ class Robot:
         params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
                                         attempt_iter, None)
         target_arr, w = self._targets(targets, weights)
+        params = _with_weights(params, w)
         previous = self._guess(q0)
         count = target_arr.shape[0]
         q_out = np.empty((count, self.dof))
@@ -392,14 +403,16 @@ class Robot:
         iparams = iparams.copy()
         warm = iparams.copy()
         warm[2] = 0  # first try: from the previous answer only
-        hist = np.empty((0, self.dof + 1))
+        hist = self._no_history
+        ws = self._ws
         jumps = []
         for k in range(count):
-            self.module.solve_into(target_arr[k], previous, w, params, warm, q_out[k], info[k], hist)
-            restarted = info[k, 0] != _loop.CONVERGED
+            self.module.solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
+            restarted = ws[0] != _loop.CONVERGED
             if restarted:
                 iparams[3] = seed + k
-                self.module.solve_into(target_arr[k], previous, w, params, iparams, q_out[k], info[k], hist)
+                self.module.solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
+            info[k] = ws[:8]
             # continuous joints: the representative nearest the previous value
             delta = np.where(self.continuous, (q_out[k] - previous + np.pi) % (2 * np.pi) - np.pi,
                              q_out[k] - previous)
@@ -488,13 +501,22 @@ class PathResult(BatchResult):
 STATUS_NAMES = _loop.STATUS_NAMES
 
 
+def _with_weights(params, weights):
+    """params with its task weights (entries 4:) replaced; the memoised array is never changed."""
+    if np.array_equal(params[4:], weights):
+        return params
+    params = params.copy()
+    params[4:] = weights
+    return params
+
+
 def _batch_fields(q_out, info):
     """BatchResult fields from the loop's (N, n) answers and (N, 8) info rows."""
     return dict(q=q_out, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),
                 restarts=info[:, 2].astype(np.int64), error=info[:, 3].copy(),
                 position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy())
 
-_OPTIONS_MEMO = {}
+_F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
 DLS_MAX_ITER = 5000
 DLS_MAX_RESTARTS = 500
 

@@ -5,6 +5,7 @@ The header is the one place the generated-file format lives; ``parse_header`` re
 """
 from __future__ import annotations
 
+import math
 import re
 import string
 
@@ -38,6 +39,8 @@ JOINT_TYPES = $joint_types
 Q_LOWER = np.array($lower)
 Q_UPPER = np.array($upper)
 CONTINUOUS = np.array($continuous)
+# some joint turns less than a full circle: the loop holds joints at their limits (loop._damped_solve)
+HOLD_AT_LIMITS = $hold
 TASK = $task
 TASK_NAMES = $task_names
 TASK_DIM = $task_dim
@@ -81,7 +84,7 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
         return
     F = ws[_F_AT:_J_AT].reshape($value_shape)
     J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
-    _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, target, q0, params, iparams,
+    _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS, target, q0, params, iparams,
                 F, J, ws[_SCRATCH_AT:], q_out, info, hist)
 
 
@@ -106,7 +109,8 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
                 info_out[i, 0] = _loop.INVALID
                 continue
             ip[3] = iparams[3] + i
-            _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, targets[i], q0s[i],
+            _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS,
+                        targets[i], q0s[i],
                         params, ip, F, J, scratch, q_out[i], info_out[i], hist)
 
 
@@ -160,6 +164,7 @@ def render_module(spec, model, source_label: str) -> str:
         lower=_floats(j.lower for j in joints),
         upper=_floats(j.upper for j in joints),
         continuous=repr([bool(j.continuous) for j in joints]),
+        hold=repr(any(not j.continuous and j.upper - j.lower < 2 * math.pi - 1e-9 for j in joints)),
         task=repr(spec.task),
         task_names=repr(tuple(spec.task_names)),
         task_dim=spec.task_dim,

@@ -7,7 +7,7 @@ STALL_WINDOW = 3  # iterations over which a DLS start must cut its error by 10 %
 
 def scratch_size(n: int, m: int) -> int:
     """float64 entries of the ``scratch`` buffer of ``loop.solve`` for n joints and an m-row task:
-    q, dq, best q, gradient, reciprocal pivots (n each), error (m), J^T W J (n x n), the factored
+    q, dq, best q, gradient, reciprocal pivots, the last q (n each), error (m), J^T W J (n x n), the factored
     matrix (k x k) and a right-hand side (2k) with k = max(m, n), a 3x3 work matrix, the stall window."""
     k = max(m, n)
-    return 5 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW
+    return 6 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW

@@ -164,15 +164,37 @@ def _normal_equations(J, e, weights, A, g, row, m, n):
 
 
 @numba.njit(inline="always")
-def _damped_solve(A, g, M, dq, dinv, lam, scale, n):
+def _damped_solve(q, A, g, M, rhs, dq, dinv, lam, scale, n, lower, upper, continuous, hold):
     """dq solving (A + lam I) dq = g, raising lam while the factorisation fails (J singular at a
-    tiny error). False when even lam = _LAMBDA_MAX * scale fails."""
+    tiny error); False when even lam = _LAMBDA_MAX * scale fails. rhs: (2n,) scratch.
+
+    A joint at a limit that the descent direction g pushes further out is held (its row and
+    column dropped): a step there would only be clamped back, and the other joints would not
+    make up for it. This active set is what lets the limited 7-joint arms converge from far:
+    Panda mean iterations 40.6 -> 20.4, restarts 3.7 -> 1.7 per solve (1000 problems). Robots
+    whose joints all turn a full circle or more (UR5: 19.4 -> 20.9 with it) pass hold=False."""
+    held = rhs[n:2 * n]  # 1.0 for a held joint
+    any_held = False
+    for i in range(n if hold else 0):  # hold: a compile-time constant of the robot
+        hold = not continuous[i] and ((q[i] <= lower[i] and g[i] < 0.0) or (q[i] >= upper[i] and g[i] > 0.0))
+        held[i] = 1.0 if hold else 0.0
+        any_held = any_held or hold
     while lam < _LAMBDA_MAX * scale:
         for i in range(n):
-            for j in range(i + 1):
+            for j in range(i):
                 M[i, j] = A[i, j]
-            M[i, i] += lam
-        if ldl_solve(M, g, dq, dinv, n):
+            M[i, i] = A[i, i] + lam
+            rhs[i] = g[i]
+        if any_held:
+            for i in range(n):
+                if held[i] > 0.0:
+                    for j in range(i):
+                        M[i, j] = 0.0
+                    for j in range(i + 1, n):
+                        M[j, i] = 0.0
+                    M[i, i] = 1.0
+                    rhs[i] = 0.0
+        if ldl_solve(M, rhs, dq, dinv, n):
             return True
         lam = max(10.0 * lam, 1e-12 * scale)
     return False
@@ -196,7 +218,7 @@ def _better(within, err, have_best, best_within, best):
 
 
 @numba.njit(inline="always")  # inlined into each generated entry point: the kernels become static calls
-def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, iparams, F, J, scratch,
+def solve(fkj, residual, n, m, lower, upper, continuous, hold, target, q0, params, iparams, F, J, scratch,
           q_out, info, hist):
     """Solve residual(fk(q)) = 0 from q0; see the module docstring for the packed arguments.
 
@@ -247,7 +269,8 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, ipa
     best_q = scratch[2 * n:3 * n]
     g = scratch[3 * n:4 * n]
     dinv = scratch[4 * n:5 * n]
-    o = 5 * n
+    qt = scratch[5 * n:6 * n]
+    o = 6 * n
     e = scratch[o:o + m]
     o += m
     A = scratch[o:o + n * n].reshape((n, n))
@@ -274,6 +297,7 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, ipa
     best_rot = np.inf
     best_within = False
     have_best = False
+    polishing = False
 
     while True:
         fkj(q, F, J)
@@ -283,6 +307,7 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, ipa
         scale = -1.0
         mu = 1.0          # damping multiplier of this start (see below)
         E_prev = np.inf
+        undone = False
         while True:
             if not math.isfinite(err):
                 status = NONFINITE
@@ -325,10 +350,10 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, ipa
             # vanishes near it (Gauss-Newton, quadratic convergence), with no rejected trial
             # evaluations: on 1000 UR5 problems 25 FK+J evaluations per solve against 43 for
             # accept/reject LM (lambda x10 / x0.1), median 10.5 us against 15.2 us.
-            if attempt >= attempt_max:
+            if attempt >= (4 * attempt_max if polishing else attempt_max):
                 status = STALLED
                 break
-            if attempt >= _STALL_WINDOW and err > (1.0 - _STALL_DROP) * recent[attempt % _STALL_WINDOW]:
+            if not polishing and attempt >= _STALL_WINDOW and err > (1.0 - _STALL_DROP) * recent[attempt % _STALL_WINDOW]:
                 status = STALLED
                 break
             recent[attempt % _STALL_WINDOW] = err
@@ -344,19 +369,50 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, ipa
             # at a stretched-out singularity when the target is out of reach): damp harder until
             # it falls again. Steps are still all taken; rejecting them was slower (27 against
             # 22 iterations on 1000 UR5 problems).
-            mu = max(0.5 * mu, 1.0) if E < E_prev else 2.0 * mu
-            E_prev = E
-            lam = max(lambda0 * mu * 0.5 * E, _LAMBDA_MIN * scale)
-            if not _damped_solve(A, g, M, dq, dinv, lam, scale, n):
-                status = STALLED
-                break
-            _step(q, dq, step_max, n)
-            _project(q, n, lower, upper, continuous, True)
+            undo = False
+            if not polishing:
+                mu = max(0.5 * mu, 1.0) if E < E_prev else 2.0 * mu
+            elif undone:  # back at the accepted point after an undo: keep the raised damping
+                undone = False
+            elif E < E_prev:  # the last pass is classic LM: the error at its minimum need not be 0
+                if E_prev - E <= 1e-15 * E:
+                    break  # at the minimum to working precision
+                mu = max(0.25 * mu, 1e-9)
+            else:  # ... and descends monotonically: undo a step that did not lower the error
+                mu *= 8.0
+                if mu >= _LAMBDA_MAX:
+                    break  # no step lowers the error: at the minimum to working precision
+                undo = True
+            if undo:  # evaluated again below (one FK call site keeps the compiled loop small)
+                undone = True
+                for i in range(n):
+                    q[i] = qt[i]
+            else:
+                E_prev = E
+                lam = max(lambda0 * mu * 0.5 * E, _LAMBDA_MIN * scale)
+                if not _damped_solve(q, A, g, M, b, dq, dinv, lam, scale, n, lower, upper, continuous, hold):
+                    status = STALLED
+                    break
+                if polishing:
+                    for i in range(n):
+                        qt[i] = q[i]
+                _step(q, dq, step_max, n)
+                _project(q, n, lower, upper, continuous, True)
             fkj(q, F, J)
             evals += 1
             err, pos, rot = residual(F, target, frame, J, e, weights, work)
-        if status == CONVERGED or total >= max_iter or restarts >= max_restarts:
+        if status == CONVERGED or polishing or total >= max_iter:
             break
+        if restarts >= max_restarts:
+            if method != DLS or not have_best or status != STALLED:
+                break
+            # Out of restarts, not converged (e.g. an unreachable target): one last pass from the
+            # best iterate without the stall rule, so that the answer is the nearest point the
+            # iterations settle on and not wherever a start was cut off.
+            polishing = True
+            for i in range(n):
+                q[i] = best_q[i]
+            continue
         if timeout > 0.0 and _clock() - t_start > timeout:
             status = TIMEOUT
             break
@@ -365,51 +421,6 @@ def solve(fkj, residual, n, m, lower, upper, continuous, target, q0, params, ipa
             u, rng = _rand(rng)
             q[i] = lower[i] + u * (upper[i] - lower[i])
         _project(q, n, lower, upper, continuous, method == DLS)
-
-    if method == DLS and have_best and best >= tol and (status == STALLED or status == MAX_ITER):
-        # Not converged (an unreachable target, or the budget ran out): descend monotonically from
-        # the best iterate to the nearest local minimum, so the answer is the closest point found
-        # and not wherever the last start stopped. Accept/reject LM, reusing this start's budget.
-        for i in range(n):
-            q[i] = best_q[i]
-        fkj(q, F, J)
-        evals += 1
-        residual(F, target, frame, J, e, weights, work)
-        E = _normal_equations(J, e, weights, A, g, dq, m, n)
-        scale = 1e-30
-        for i in range(n):
-            scale = max(scale, A[i, i])
-        mu = 1.0
-        polish = 0
-        while total < max_iter and polish < attempt_max and mu < _LAMBDA_MAX:
-            polish += 1
-            total += 1
-            if not _damped_solve(A, g, M, dq, dinv, max(lambda0 * mu * 0.5 * E, _LAMBDA_MIN * scale), scale, n):
-                break
-            for i in range(n):
-                b[i] = q[i]  # b: the point to go back to
-            _step(q, dq, step_max, n)
-            _project(q, n, lower, upper, continuous, True)
-            fkj(q, F, J)
-            evals += 1
-            err, pos, rot = residual(F, target, frame, J, e, weights, work)
-            Et = 0.0
-            for r in range(m):
-                Et += weights[r] * weights[r] * e[r] * e[r]
-            if math.isfinite(err) and Et < E:
-                within = _within(q, n, lower, upper, continuous)
-                if _better(within, err, have_best, best_within, best):
-                    best, best_pos, best_rot, best_within = err, pos, rot, within
-                    for i in range(n):
-                        best_q[i] = q[i]
-                if err < tol or E - Et <= 1e-15 * E:
-                    break  # converged after all, or at the minimum to working precision
-                E = _normal_equations(J, e, weights, A, g, dq, m, n)
-                mu = max(0.25 * mu, 1e-6)
-            else:  # back to the last accepted point (whose A, g, E are kept), damp harder
-                for i in range(n):
-                    q[i] = b[i]
-                mu *= 8.0
 
     if have_best:
         for i in range(n):

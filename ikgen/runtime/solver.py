@@ -262,7 +262,10 @@ class Robot:
         restarts within limits after a failed start (newton 0, dls 500), reproducible through
         seed. timeout: wall-time budget in seconds for the restarts (None: iterations only).
         weights: (m,) per-component weights, 0 masks a component. frame: "base" or "tool", the
-        frame of the pose error (and of the weights). history: keep every iterate."""
+        frame of the pose error (and of the weights). history: keep every iterate.
+        DLS tuning: damping is lambda0 in lambda = lambda0 * mu * |W e|^2 / 2 (mu doubles while
+        the error grows); step_max caps each joint's move per iteration (rad or m); attempt_iter
+        is the iterations one start may take before a restart."""
         key = (method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter, timeout, history)
         try:  # the memo inline: this line runs at control-loop rates
             params, iparams = self._options_memo[key]

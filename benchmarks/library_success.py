@@ -6,12 +6,15 @@ defaults. Success: from FK of the answer, position error < 1e-9 m (max |e_i| for
 rotation angle |log(R_target^T R)| < 1e-9 rad, and the answer within the joint limits.
 
     PYTHONPATH=. python benchmarks/library_success.py [N] [robot ...]
+
+Writes benchmarks/results/library_success.md and library_success.json.
 """
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
+import _common
 import numpy as np
 import yaml
 
@@ -46,8 +49,12 @@ def measure(robot, n, seed=0):
 def main(argv):
     n = int(argv[0]) if argv else 200
     names = set(argv[1:])
-    print(f"| robot | dof | task | success % (N={n}) | mean iterations | median iterations | mean restarts | statuses |")
-    print("|---|---:|---|---:|---:|---:|---:|---|")
+    report = _common.Report("library_success", f"IK success per robot (benchmarks/library_success.py {n})")
+    report.line("Target = FK of a uniform draw within limits, start = an independent draw, robot.ik defaults "
+                "(tol 1e-10, DLS, restarts on); success = position < 1e-9 m, rotation < 1e-9 rad, within "
+                "limits, checked from FK of the answer.")
+    report.line()
+    rows, data = [], {}
     for path in sorted((ROOT / "robots").glob("*.yaml")):
         name = yaml.safe_load(path.read_text())["name"]
         if names and name not in names:
@@ -55,8 +62,16 @@ def main(argv):
         robot = api.import_generated(ROOT / "generated" / f"{name}.py").robot
         robot.ik(robot.fk(robot.random_q(np.random.default_rng(99))))  # compile outside the count
         rate, mean_it, med_it, mean_rs, statuses = measure(robot, n)
-        print(f"| {name} | {robot.dof} | {robot.task} | {100 * rate:.1f} | {mean_it:.1f} | {med_it:.0f} | "
-              f"{mean_rs:.2f} | {statuses} |")
+        rows.append([name, robot.dof, robot.task, f"{100 * rate:.1f}", f"{mean_it:.1f}", f"{med_it:.0f}",
+                     f"{mean_rs:.2f}", statuses])
+        data[name] = {"success": rate, "mean_iterations": mean_it, "median_iterations": med_it,
+                      "mean_restarts": mean_rs, "statuses": statuses}
+    report.table(["robot", "dof", "task", f"success % (N={n})", "mean iterations", "median iterations",
+                  "mean restarts", "statuses"], rows, align=["---", "---:", "---"] + ["---:"] * 4 + ["---"])
+    info = _common.machine_info()
+    for line in _common.machine_lines(info):
+        report.line(line)
+    report.save({"benchmark": "library_success", "n": n, "machine": info, "robots": data})
 
 
 if __name__ == "__main__":

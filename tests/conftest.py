@@ -37,6 +37,15 @@ def ur5():
     return module.robot
 
 
+@pytest.fixture(scope="session")
+def planar():
+    """The lecture's arm through ikgen.load (the content-addressed cache), as an installed user
+    without the generated/ package gets it."""
+    import ikgen
+
+    return ikgen.load(os.path.join(ROBOTS, "planar2r.yaml"))
+
+
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)

@@ -105,16 +105,6 @@ def test_mutated_robot_files_raise_only_ikgen_errors(case):
 
 
 # -- the solver ---------------------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def planar():
-    return ikgen.load(str(ROOT / "robots" / "planar2r.yaml"))
-
-
-@pytest.fixture(scope="module")
-def ur5():
-    return ikgen.load(str(ROOT / "robots" / "ur5.yaml"))
-
-
 def planar_fk(q):
     return np.array([math.cos(q[0]) + math.cos(q[0] + q[1]), math.sin(q[0]) + math.sin(q[0] + q[1])])
 

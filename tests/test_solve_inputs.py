@@ -19,16 +19,6 @@ from ikgen.runtime.targets import pose
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.fixture(scope="module")
-def planar():
-    return ikgen.load(str(ROOT / "robots" / "planar2r.yaml"))
-
-
-@pytest.fixture(scope="module")
-def ur5():
-    return ikgen.load(str(ROOT / "robots" / "ur5.yaml"))
-
-
 # -- independent references ---------------------------------------------------------------------------
 def planar_fk(q, l1=1.0, l2=1.0):
     return np.array([l1 * math.cos(q[0]) + l2 * math.cos(q[0] + q[1]),

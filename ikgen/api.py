@@ -96,7 +96,7 @@ def check(paths=None, out_dir="generated", rebuild=False, robots_dir="robots"):
     Fast by default (no sympy): compares each file's header hashes with the robot file's spec,
     this ikgen's generator and runtime, and its own body. ``rebuild=True`` regenerates in
     memory and compares bytes."""
-    from ikgen.codegen.header import body_sha256, generator_sha256, parse_header, split_body
+    from ikgen.codegen.header import body_matches, generator_sha256, parse_header
     from ikgen.runtime import RUNTIME_SHA256
 
     all_robots = paths is None
@@ -121,7 +121,7 @@ def check(paths=None, out_dir="generated", rebuild=False, robots_dir="robots"):
         header = parse_header(text)
         if header is None:
             problems.append(f"{out}: has no ikgen header (not generated, or hand-edited); {regenerate}")
-        elif body_sha256(split_body(text)) != header["body"]:
+        elif not body_matches(text, header):
             problems.append(f"{out}: was edited by hand (body-sha256 mismatch); {regenerate}")
         elif header["source"] != spec.sha256():
             problems.append(f"{out}: is stale: {path} changed since it was generated; {regenerate}")
@@ -164,7 +164,7 @@ def _module_name(path):
 
 def import_generated(path):
     """Import a generated module file, checking it was not edited by hand. -> module"""
-    from ikgen.codegen.header import body_sha256, parse_header, split_body
+    from ikgen.codegen.header import body_matches, parse_header
 
     path = os.fspath(path)
     try:
@@ -175,7 +175,7 @@ def import_generated(path):
     header = parse_header(text)
     if header is None:
         raise StaleGeneratedError(f"{path}: has no ikgen header; it is not a generated module")
-    if body_sha256(split_body(text)) != header["body"]:
+    if not body_matches(text, header):
         raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); regenerate it with ikgen build")
     name = _module_name(path)
     module = sys.modules.get(name)

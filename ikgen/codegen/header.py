@@ -58,6 +58,11 @@ def parse_header(text: str):
     return match.groupdict() if match else None
 
 
+def body_matches(text: str, header: dict) -> bool:
+    """True when the body after the header hashes to the header's body-sha256 (not edited by hand)."""
+    return body_sha256(split_body(text)) == header["body"]
+
+
 def split_body(text: str) -> str:
     """Everything after the header's closing rule (what body-sha256 covers)."""
     parts = text.split(_RULE + "\n", 2)

@@ -148,6 +148,7 @@ def render_module(spec, model, source_label: str) -> str:
     }[spec.task]
     kinds = ", ".join(f"{sum(j.type == t for j in joints)} {t}" for t in ("revolute", "prismatic")
                       if any(j.type == t for j in joints))
+    value_size = 16 if spec.task == "pose" else spec.task_dim  # F: a 4x4 pose or the m task values
     docstring = f"Kinematic kernels for {spec.name!r}: {kinds} joint(s); {task_doc}."
     body = _MODULE.substitute(
         docstring=docstring,
@@ -174,14 +175,13 @@ def render_module(spec, model, source_label: str) -> str:
         kernels="\n\n".join(_kernel_source(k) for k in kernels),
         target_doc="(4, 4) T_base_tool" if spec.task == "pose" else f"({spec.task_dim},)",
         value_shape="(4, 4)" if spec.task == "pose" else f"({spec.task_dim},)",
-        value_size=16 if spec.task == "pose" else spec.task_dim,
-        ws_size=8 + (16 if spec.task == "pose" else spec.task_dim) + spec.task_dim * spec.dof
-        + scratch_size(spec.dof, spec.task_dim),
+        value_size=value_size,
+        ws_size=8 + value_size + spec.task_dim * spec.dof + scratch_size(spec.dof, spec.task_dim),
         target_shape_check=("target.shape[0] == 4 and target.shape[1] == 4" if spec.task == "pose"
                             else f"target.shape[0] == {spec.task_dim}"),
         target_shape_doc="4, 4" if spec.task == "pose" else f"{spec.task_dim}",
         residual="_lie.pose_residual" if spec.task == "pose" else "_lie.vector_residual",
-        target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.vector_target_ok",
+        target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",
     )
     header = make_header(source_label, spec.sha256(), generator_sha256(), RUNTIME_SHA256, body_sha256(body))
     return header + "\n" + body

@@ -30,12 +30,12 @@ RUNTIME_SHA256 = _runtime_sha256()
 def check_module(path: str, module_sha256: str, source: str) -> None:
     """Raise StaleGeneratedError when the generated module at ``path`` was edited by hand or was
     built against another runtime (run by every generated module as it is imported: ~0.1 ms)."""
-    from ikgen.codegen.header import body_sha256, parse_header, split_body
+    from ikgen.codegen.header import body_matches, parse_header
 
     with open(path, encoding="utf-8") as fh:
         text = fh.read()
     header = parse_header(text)
-    if header is None or body_sha256(split_body(text)) != header["body"]:
+    if header is None or not body_matches(text, header):
         raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); "
                                   f"regenerate it: ikgen build {source}")
     if module_sha256 != RUNTIME_SHA256:

@@ -170,11 +170,12 @@ def pose_target_ok(T):
             and abs(T[3, 3] - 1.0) <= 1e-12)
 
 
-@numba.njit
-def vector_target_ok(target):
-    """Every entry finite."""
-    for i in range(target.shape[0]):
-        if not math.isfinite(target[i]):
+@numba.njit(cache=True)  # cached: the Python facade calls it on every array it validates
+def all_finite(values):
+    """Every entry of the 1-D ``values`` finite: the one definition of a valid vector target,
+    used by the jitted entry points and the facade alike."""
+    for i in range(values.shape[0]):
+        if not math.isfinite(values[i]):
             return False
     return True
 

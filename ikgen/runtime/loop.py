@@ -3,7 +3,7 @@ end. Generated modules call :func:`solve` from their own cached entry point with
 ``fk_jacobian`` kernel and the residual of their task, so one loop serves every robot.
 
 Packed arguments (few arguments keep the Python -> numba call cheap):
-    params  float64[4 + m]: tol, lambda0 (damping lambda = lambda0 * 1/2 |W e|^2), step_max (rad or m),
+    params  float64[4 + m]: tol, lambda0 (damping lambda = lambda0 * mu * 1/2 |W e|^2), step_max (rad or m),
                         timeout (s of wall time for restarts; 0 = no limit; checked before each restart),
                         then the m task weights W (0 masks a component)
     iparams int64[6]:   method (0 newton, 1 dls), max_iter (total over restarts), max_restarts,
@@ -176,9 +176,9 @@ def _damped_solve(q, A, g, M, rhs, dq, dinv, lam, scale, n, lower, upper, contin
     held = rhs[n:2 * n]  # 1.0 for a held joint
     any_held = False
     for i in range(n if hold else 0):  # hold: a compile-time constant of the robot
-        hold = not continuous[i] and ((q[i] <= lower[i] and g[i] < 0.0) or (q[i] >= upper[i] and g[i] > 0.0))
-        held[i] = 1.0 if hold else 0.0
-        any_held = any_held or hold
+        pushed_out = not continuous[i] and ((q[i] <= lower[i] and g[i] < 0.0) or (q[i] >= upper[i] and g[i] > 0.0))
+        held[i] = 1.0 if pushed_out else 0.0
+        any_held = any_held or pushed_out
     while lam < _LAMBDA_MAX * scale:
         for i in range(n):
             for j in range(i):

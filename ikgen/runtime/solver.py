@@ -72,7 +72,7 @@ def _as_float_array(value, what):
             arr = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError, OverflowError):
             raise SolverInputError(f"{what}: expected numbers, found {_short(value)}") from None
-    if not _all_finite(arr.reshape(-1)):
+    if not _lie.all_finite(arr.reshape(-1)):
         raise SolverInputError(f"{what}: every entry must be finite, found {_short(arr.tolist())}")
     return arr
 
@@ -110,11 +110,11 @@ class Robot:
         self.source = module.SOURCE
         self._fk_shape = (4, 4) if self.task == "pose" else (self.task_dim,)
         self._q_shape = (self.dof,)
-        self._target_shape = self._fk_shape
         self._ws = np.empty(module.WORKSPACE_SIZE)  # the loop's work space, reused by every ik call
         self._info = self._ws[:8]  # the loop writes its info vector here
         self._options_memo = {}  # per robot: params carry this robot's task weights
-        self._mid_q0 = self._default_q0
+        # the start when none is given: mid-limits, 0 for continuous joints (TRAC-IK's seed); only read
+        self._mid_q0 = np.where(self.continuous, 0.0, 0.5 * (self.lower + self.upper))
         self._no_history = np.empty((0, self.dof + 1))  # zero rows: nothing is ever written
 
     def __repr__(self):
@@ -190,18 +190,13 @@ class Robot:
 
     def _guess(self, q0):
         if q0 is None:
-            return self._default_q0.copy()
+            return self._mid_q0.copy()
         q = self._q(q0, "q0")
-        i = _first_outside(q, self.lower, self.upper, self.continuous)
+        _, i = _first_outside(q.reshape(1, -1), self.lower, self.upper, self.continuous)
         if i >= 0:
             raise SolverInputError(f"q0: {self.joint_names[i]} = {q[i]:.6g} is outside its limits "
                                    f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
         return q
-
-    @property
-    def _default_q0(self):
-        """Mid-limits (0 for continuous joints): TRAC-IK's seed when none is given."""
-        return np.where(self.continuous, 0.0, 0.5 * (self.lower + self.upper))
 
     def _options(self, *key):
         """Validated (params, iparams) arrays for the loop, memoised: a control loop calls ik with
@@ -274,7 +269,7 @@ class Robot:
         # Fast path for control loops: C-contiguous float64 arrays of the right shape go straight to
         # the jitted call, which checks finiteness, the rotation and the limits itself (status
         # invalid_input); only then is the Python validation run, to say what was wrong.
-        if (type(target) is np.ndarray and target.dtype is _F64 and target.shape == self._target_shape
+        if (type(target) is np.ndarray and target.dtype is _F64 and target.shape == self._fk_shape
                 and target.flags.c_contiguous and weights is None):
             target_arr = target
         else:
@@ -327,16 +322,15 @@ class Robot:
 
     def _guesses(self, q0, count):
         if q0 is None:
-            return np.tile(self._default_q0, (count, 1))
+            return np.tile(self._mid_q0, (count, 1))
         arr = _as_float_array(q0, "q0")
         if arr.shape == (self.dof,):
             arr = np.tile(arr, (count, 1))
         if arr.shape != (count, self.dof):
             raise SolverInputError(f"q0: expected ({self.dof},) or ({count}, {self.dof}) joint values, "
                                    f"found shape {arr.shape}")
-        outside = (~self.continuous) & ((arr < self.lower - 1e-12) | (arr > self.upper + 1e-12))
-        if outside.any():  # one vectorised test: a per-row loop cost 30 ms per 100,000 rows
-            k, i = np.argwhere(outside)[0]
+        k, i = _first_outside(arr, self.lower, self.upper, self.continuous)
+        if i >= 0:
             raise SolverInputError(f"q0: {self.joint_names[i]} = {arr[k, i]:.6g} is outside its limits "
                                    f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
         return np.ascontiguousarray(arr)
@@ -360,8 +354,6 @@ class Robot:
         q_out = np.empty((count, self.dof))
         info = np.empty((count, 8))
         if count:
-            import numba
-
             previous = numba.get_num_threads()
             if threads is not None:
                 if not _is_int(threads) or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
@@ -411,11 +403,11 @@ class Robot:
         jumps = []
         for k in range(count):
             self.module.solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
-            restarted = ws[0] != _loop.CONVERGED
+            restarted = self._info[0] != _loop.CONVERGED
             if restarted:
                 iparams[3] = seed + k
                 self.module.solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
-            info[k] = ws[:8]
+            info[k] = self._info
             # continuous joints: the representative nearest the previous value
             delta = np.where(self.continuous, (q_out[k] - previous + np.pi) % (2 * np.pi) - np.pi,
                              q_out[k] - previous)
@@ -441,11 +433,11 @@ class Robot:
                               max_restarts=0, max_iter=max_iter or 100, frame=frame,
                               weights=w)  # w carries the mask of a position-only target
         found = []
+        revolute = np.array([t == "revolute" for t in self.module.JOINT_TYPES])
         for i in np.flatnonzero(batch.converged):
             q = batch.q[i]
             if not self.within_limits(q) or not self._verify(q, target_arr, w, tol):
                 continue
-            revolute = np.array([t == "revolute" for t in self.module.JOINT_TYPES])
             if any(np.all(np.abs(np.where(revolute, (q - other.q + np.pi) % (2 * np.pi) - np.pi, q - other.q))
                           <= max(distinct_tol, 10 * tol)) for other in found):
                 continue
@@ -459,10 +451,8 @@ class Robot:
         """Independent check of an answer: FK at q against the target, in numpy."""
         value = self.fk(q)
         if self.task == "pose":
-            from ikgen.runtime.lie import rotation_error
-
             pos_ok = weights[:3].max() == 0 or np.linalg.norm((target[:3, 3] - value[:3, 3])[weights[:3] > 0]) < tol
-            rot_ok = weights[3:].max() == 0 or rotation_error(target[:3, :3], value[:3, :3]) < tol
+            rot_ok = weights[3:].max() == 0 or _lie.rotation_error(target[:3, :3], value[:3, :3]) < tol
             return bool(pos_ok and rot_ok)
         return bool(np.all(np.abs(target - value)[weights > 0] < tol))
 
@@ -534,17 +524,10 @@ def _poses_ok(T):
 
 
 @numba.njit(cache=True)
-def _all_finite(values):
-    for v in values:
-        if not math.isfinite(v):
-            return False
-    return True
-
-
-@numba.njit(cache=True)
-def _first_outside(q, lower, upper, continuous):
-    """Index of the first joint outside its limits (by more than 1e-12), or -1."""
-    for i in range(q.shape[0]):
-        if not continuous[i] and (q[i] < lower[i] - 1e-12 or q[i] > upper[i] + 1e-12):
-            return i
-    return -1
+def _first_outside(qs, lower, upper, continuous):
+    """(row, joint) of the first entry of qs (N, n) outside its limits by more than 1e-12, or (-1, -1)."""
+    for k in range(qs.shape[0]):
+        for i in range(qs.shape[1]):
+            if not continuous[i] and (qs[k, i] < lower[i] - 1e-12 or qs[k, i] > upper[i] + 1e-12):
+                return k, i
+    return -1, -1

@@ -89,9 +89,12 @@ def _parser():
     s.add_argument("--guess", nargs="+", type=float, metavar="Q", help="start configuration (default: mid-limits)")
     s.add_argument("--method", choices=("dls", "newton"), default="dls", help="dls (default) or newton")
     s.add_argument("--tol", type=float, default=1e-10, help="tolerance (default 1e-10)")
-    s.add_argument("--max-iter", type=int, default=None, help="iteration budget (newton 100, dls 2000)")
-    s.add_argument("--restarts", type=int, default=None, help="random restarts (newton 0, dls 50)")
+    s.add_argument("--max-iter", type=int, default=None, help="iteration budget (newton 100, dls 5000)")
+    s.add_argument("--restarts", type=int, default=None, help="random restarts (newton 0, dls 500)")
     s.add_argument("--seed", type=int, default=0, help="seed of the restarts (default 0)")
+    s.add_argument("--no-start-table", action="store_true",
+                   help="dls: always start from --guess (default: from the module's start-table entry "
+                        "nearest the target when it is nearer than the guess)")
     s.add_argument("--base", metavar="LINK", help="URDF: base link")
     s.add_argument("--tip", metavar="LINK", help="URDF: tip link")
     s.add_argument("--timeout", type=float, default=None, metavar="S",
@@ -197,7 +200,8 @@ def _cmd_solve(args):
             return _print_all(robot, robot.ik_all(target, attempts=args.attempts, seed=args.seed, tol=args.tol),
                               args.json)
         result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
-                          max_restarts=args.restarts, seed=args.seed, history=bool(pictures), timeout=args.timeout)
+                          max_restarts=args.restarts, seed=args.seed, history=bool(pictures), timeout=args.timeout,
+                          start_table=not args.no_start_table)
     except ikgen.SolverInputError as exc:
         name, sep, rest = str(exc).partition(": ")
         flag = _FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))

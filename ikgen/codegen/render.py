@@ -11,6 +11,7 @@ import string
 
 from ikgen.codegen.header import FORMAT_VERSION, body_sha256, generator_sha256, make_header
 from ikgen.codegen.kernels import plan_kernels
+from ikgen.codegen.starts import start_table
 from ikgen.runtime import RUNTIME_SHA256
 from ikgen.runtime.layout import scratch_size
 
@@ -53,6 +54,16 @@ _runtime.check_module(__file__, RUNTIME_SHA256, SOURCE)
 
 $kernels
 
+# Start table (codegen/starts.py): $table_rows configurations drawn uniformly within the limits
+# and their FK ($table_f_doc), rounded. A DLS solve starts from
+# the row whose pose is nearest its target when that is nearer than q0's, and restarts from the
+# next nearest (loop.solve).
+START_Q = $table_q
+START_F = $table_f
+START_ROT_WEIGHT = $rot_weight  # m^2 per unit |dR|_F^2 in the ranking (lie.pose_start_rank)
+_START_F_BY_COLUMN = np.ascontiguousarray(START_F.T)  # (columns, rows): the ranking vectorises over rows
+
+
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch
 WORKSPACE_SIZE = $ws_size
 _F_AT = 8
@@ -64,7 +75,7 @@ _SCRATCH_AT = 8 + $value_size + $task_dim * $dof
 def _shapes_ok(target, q0, params, iparams, q_out, ws, hist):
     """The sizes the loop indexes without bounds checks (a wrong size would read past an array)."""
     return ($target_shape_check and q0.shape[0] == $dof and q_out.shape[0] == $dof
-            and params.shape[0] >= 4 + $task_dim and iparams.shape[0] >= 6 and ws.shape[0] >= WORKSPACE_SIZE
+            and params.shape[0] >= 4 + $task_dim and iparams.shape[0] >= 7 and ws.shape[0] >= WORKSPACE_SIZE
             and (hist.shape[0] == 0 or hist.shape[1] == $dof + 1))
 
 
@@ -84,8 +95,9 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
         return
     F = ws[_F_AT:_J_AT].reshape($value_shape)
     J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
-    _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS, target, q0, params, iparams,
-                F, J, ws[_SCRATCH_AT:], q_out, info, hist)
+    _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS,
+                START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out,
+                info, hist)
 
 
 @numba.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
@@ -109,9 +121,9 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
                 info_out[i, 0] = _loop.INVALID
                 continue
             ip[3] = iparams[3] + i
-            _loop.solve(fk_jacobian, $residual, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS,
-                        targets[i], q0s[i],
-                        params, ip, F, J, scratch, q_out[i], info_out[i], hist)
+            _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
+                        HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, targets[i], q0s[i], params, ip, F, J,
+                        scratch, q_out[i], info_out[i], hist)
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).
@@ -134,6 +146,12 @@ def _floats(values):
     return "[" + ", ".join(repr(float(v)) for v in values) + "]"
 
 
+def _table(rows, width) -> str:
+    if not rows:
+        return f"np.zeros((0, {width}))"
+    return "np.array([\n" + ",\n".join("    " + _floats(row) for row in rows) + ",\n])"
+
+
 def render_module(spec, model, source_label: str) -> str:
     """The complete text of generated/<name>.py. ``source_label``: the robot file's path as the
     header shows it (relative, so output does not depend on where it was built)."""
@@ -150,6 +168,8 @@ def render_module(spec, model, source_label: str) -> str:
                       if any(j.type == t for j in joints))
     value_size = 16 if spec.task == "pose" else spec.task_dim  # F: a 4x4 pose or the m task values
     docstring = f"Kinematic kernels for {spec.name!r}: {kinds} joint(s); {task_doc}."
+    fk_kernel = next(k for k in kernels if k.name == "fk")
+    table_q, table_f, rot_weight = start_table(spec, fk_kernel)
     body = _MODULE.substitute(
         docstring=docstring,
         format_version=FORMAT_VERSION,
@@ -181,6 +201,12 @@ def render_module(spec, model, source_label: str) -> str:
                             else f"target.shape[0] == {spec.task_dim}"),
         target_shape_doc="4, 4" if spec.task == "pose" else f"{spec.task_dim}",
         residual="_lie.pose_residual" if spec.task == "pose" else "_lie.vector_residual",
+        rank="_lie.pose_start_rank" if spec.task == "pose" else "_lie.vector_start_rank",
+        table_rows=len(table_q),
+        table_f_doc="rotation row-major, then position" if spec.task == "pose" else "the task values",
+        table_q=_table(table_q, spec.dof),
+        table_f=_table(table_f, 12 if spec.task == "pose" else spec.task_dim),
+        rot_weight=repr(rot_weight),
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",
     )
     header = make_header(source_label, spec.sha256(), generator_sha256(), RUNTIME_SHA256, body_sha256(body))

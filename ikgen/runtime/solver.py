@@ -215,7 +215,7 @@ class Robot:
         return value
 
     def _check_options(self, method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter,
-                       timeout, history=False):
+                       timeout, history=False, start_table=True):
         """Validated (params, iparams) arrays for the loop (see ikgen.runtime.loop)."""
         if not isinstance(method, str) or method not in METHODS:
             raise SolverInputError(f"method: {_short(method)} is not one of: {', '.join(METHODS)}"
@@ -235,18 +235,20 @@ class Robot:
                 raise SolverInputError(f"{name}: expected an integer from 0 to {MAX_ITER}, found {_short(value)}")
         if not _is_int(seed) or not -2**63 <= seed < 2**63:
             raise SolverInputError(f"seed: expected an integer (64-bit), found {_short(seed)}")
+        if not isinstance(start_table, (bool, np.bool_)):
+            raise SolverInputError(f"start_table: expected True or False, found {_short(start_table)}")
         if history and max_iter + max_restarts + 1 > MAX_HISTORY_ROWS:
             raise SolverInputError(f"history: max_iter + max_restarts is {max_iter + max_restarts}; at most "
                                    f"{MAX_HISTORY_ROWS - 1} with history=True (lower max_iter)")
         # the loop's packed options, then the task weights (unit here; _with_weights sets others)
         params = np.concatenate([[tol, damping, step_max, timeout or 0.0], np.ones(self.task_dim)])
-        iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter],
-                           dtype=np.int64)
+        iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter,
+                            int(start_table)], dtype=np.int64)
         return params, iparams
 
     def ik(self, target, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
            weights=None, frame="base", history=False, damping=0.1, step_max=3.0,
-           attempt_iter=50, timeout=None) -> IKResult:
+           attempt_iter=50, timeout=None, start_table=True) -> IKResult:
         """Solve fk(q) = target.
 
         target: (m,) for vector tasks; for pose robots a (4, 4) T_base_tool or a (3,) position.
@@ -260,8 +262,12 @@ class Robot:
         frame of the pose error (and of the weights). history: keep every iterate.
         DLS tuning: damping is lambda0 in lambda = lambda0 * mu * |W e|^2 / 2 (mu doubles while
         the error grows); step_max caps each joint's move per iteration (rad or m); attempt_iter
-        is the iterations one start may take before a restart."""
-        key = (method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter, timeout, history)
+        is the iterations one start may take before a restart.
+        start_table (dls): start from the nearest entry of the module's table of 64 precomputed
+        configurations (START_Q) when its pose is nearer the target than q0's, and restart from
+        the next nearest before random draws; False: the first start is always q0."""
+        key = (method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter, timeout, history,
+               start_table)
         try:  # the memo inline: this line runs at control-loop rates
             params, iparams = self._options_memo[key]
         except (KeyError, TypeError):
@@ -337,7 +343,7 @@ class Robot:
 
     def ik_batch(self, targets, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
                  weights=None, frame="base", damping=0.1, step_max=3.0, attempt_iter=50,
-                 threads=None, progress=None) -> BatchResult:
+                 threads=None, progress=None, start_table=True) -> BatchResult:
         """Solve many independent problems in parallel over the machine's cores (numba prange).
 
         targets: (N, 4, 4) or (N, 3) for pose robots, (N, m) otherwise; q0: None, (n,) or (N, n).
@@ -346,7 +352,7 @@ class Robot:
         e.g. ``ikgen.progress.Progress("ik")``; the batch then runs in chunks of 4096 problems.
         Options as for :meth:`ik` (no timeout)."""
         params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
-                                        attempt_iter, None)
+                                        attempt_iter, None, False, start_table)
         target_arr, w = self._targets(targets, weights)
         params = _with_weights(params, w)
         q0_arr = self._guesses(q0, target_arr.shape[0])
@@ -397,7 +403,8 @@ class Robot:
         info = np.empty((count, 8))
         iparams = iparams.copy()
         warm = iparams.copy()
-        warm[2] = 0  # first try: from the previous answer only
+        warm[2] = 0  # first try: from the previous answer only (not from the start table)
+        warm[6] = 0
         hist = self._no_history
         ws = self._ws
         jumps = []
@@ -430,7 +437,7 @@ class Robot:
         rng = np.random.default_rng(seed)
         starts = np.array([self.random_q(rng) for _ in range(attempts)])
         batch = self.ik_batch(np.repeat(target_arr[None], attempts, axis=0), q0=starts, tol=tol, seed=seed,
-                              max_restarts=0, max_iter=max_iter or 100, frame=frame,
+                              max_restarts=0, max_iter=max_iter or 100, frame=frame, start_table=False,
                               weights=w)  # w carries the mask of a position-only target
         found = []
         revolute = np.array([t == "revolute" for t in self.module.JOINT_TYPES])

@@ -55,13 +55,13 @@ def test_table_rows_lie_within_the_limits_and_hold_their_own_fk(name):
 
 
 @numba.njit
-def _pose_rank(F, target, frame, weights, table_f, rot_weight, dist):
-    return lie.pose_start_rank(F, target, frame, weights, table_f, rot_weight, dist)
+def _pose_rank(F, target, frame, weights, table_f, rot_weight, near, dist):
+    return lie.pose_start_rank(F, target, frame, weights, table_f, rot_weight, near, dist)
 
 
 @numba.njit
-def _vector_rank(F, target, frame, weights, table_f, rot_weight, dist):
-    return lie.vector_start_rank(F, target, frame, weights, table_f, rot_weight, dist)
+def _vector_rank(F, target, frame, weights, table_f, rot_weight, near, dist):
+    return lie.vector_start_rank(F, target, frame, weights, table_f, rot_weight, near, dist)
 
 
 @pytest.mark.parametrize("name", ["ur5_urdf", "panda", "planar2r", "scara"])
@@ -73,11 +73,17 @@ def test_ranking_matches_an_independent_numpy_distance(name, rng):
         target = robot.fk(robot.random_q(rng))
         F = robot.fk(robot.random_q(rng))
         weights = rng.uniform(0.0, 2.0, robot.task_dim)
-        dist = np.empty(START_TABLE_ROWS)
-        d0 = rank(F, target, 0, weights, np.ascontiguousarray(module.START_F.T), module.START_ROT_WEIGHT, dist)
+        dist = np.full(START_TABLE_ROWS, np.nan)
+        columns = np.ascontiguousarray(module.START_F.T)
+        d0 = rank(F, target, 0, weights, columns, module.START_ROT_WEIGHT, 0.0, dist)
         expected, expected0 = _numpy_distances(module, target, weights, F)
-        assert np.allclose(dist, expected, rtol=1e-12, atol=1e-15)
+        # the table's |dR|^2 is taken as 6 - 2 R:R_target, exact to the table's 1e-6 rounding
+        assert np.allclose(dist, expected, rtol=1e-12, atol=1e-5 * module.START_ROT_WEIGHT + 1e-15)
         assert np.isclose(d0, expected0, rtol=1e-12, atol=1e-15)
+        # a q0 nearer than `near` skips the ranking: dist is left alone
+        untouched = np.full(START_TABLE_ROWS, np.nan)
+        assert rank(F, target, 0, weights, columns, module.START_ROT_WEIGHT, 2 * d0 + 1.0, untouched) == d0
+        assert np.all(np.isnan(untouched))
 
 
 def test_a_far_start_is_replaced_by_the_nearest_table_row(rng):

@@ -60,7 +60,8 @@ $kernels
 # next nearest (loop.solve).
 START_Q = $table_q
 START_F = $table_f
-START_ROT_WEIGHT = $rot_weight  # m^2 per unit |dR|_F^2 in the ranking (lie.pose_start_rank)
+START_ROT_WEIGHT = $rot_weight  # $rot_weight_doc
+START_NEAR = $near  # a q0 nearer its target than this (1e-4 reach^2) is kept without ranking
 _START_F_BY_COLUMN = np.ascontiguousarray(START_F.T)  # (columns, rows): the ranking vectorises over rows
 
 
@@ -96,7 +97,7 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
     F = ws[_F_AT:_J_AT].reshape($value_shape)
     J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
     _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS,
-                START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out,
+                START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out,
                 info, hist)
 
 
@@ -122,7 +123,7 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
                 continue
             ip[3] = iparams[3] + i
             _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
-                        HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, targets[i], q0s[i], params, ip, F, J,
+                        HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, targets[i], q0s[i], params, ip, F, J,
                         scratch, q_out[i], info_out[i], hist)
 
 
@@ -169,7 +170,7 @@ def render_module(spec, model, source_label: str) -> str:
     value_size = 16 if spec.task == "pose" else spec.task_dim  # F: a 4x4 pose or the m task values
     docstring = f"Kinematic kernels for {spec.name!r}: {kinds} joint(s); {task_doc}."
     fk_kernel = next(k for k in kernels if k.name == "fk")
-    table_q, table_f, rot_weight = start_table(spec, fk_kernel)
+    table_q, table_f, rot_weight, near = start_table(spec, fk_kernel)
     body = _MODULE.substitute(
         docstring=docstring,
         format_version=FORMAT_VERSION,
@@ -207,6 +208,9 @@ def render_module(spec, model, source_label: str) -> str:
         table_q=_table(table_q, spec.dof),
         table_f=_table(table_f, 12 if spec.task == "pose" else spec.task_dim),
         rot_weight=repr(rot_weight),
+        rot_weight_doc=("m^2 per unit |dR|_F^2 in the ranking (lie.pose_start_rank)" if spec.task == "pose"
+                        else "unused: a vector task has no rotation"),
+        near=repr(near),
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",
     )
     header = make_header(source_label, spec.sha256(), generator_sha256(), RUNTIME_SHA256, body_sha256(body))

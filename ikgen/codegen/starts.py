@@ -46,14 +46,15 @@ def _python_kernel(kernel, n):
 
 
 def start_table(spec, fk_kernel, rows: int = START_TABLE_ROWS):
-    """(table_q (K, n), table_f (K, 12 or m), rot_weight) for the robot ``spec``: K = ``rows``
+    """(table_q (K, n), table_f (K, 12 or m), rot_weight, near) for the robot ``spec``: K = ``rows``
     draws whose FK is finite (fewer when FK is undefined over most of the joint space).
 
     fk_kernel: the planned ``fk`` KernelSpec (codegen.kernels). For pose
     tasks table_f holds the rotation row-major then the position; rot_weight = (0.2 * reach)^2
     makes a rotation error of theta rad count like a ~0.28 * reach * theta displacement in the
     ranking (scanned on the UR5: 0.02-0.05 m^2 ranked best; reach = the farthest tabled tool
-    position from the base)."""
+    position from the base). near = 1e-4 reach^2: a q0 whose pose is nearer its target than this
+    (about 1 % of the reach, or 2 degrees) is kept without ranking the table."""
     draws = _splitmix64(0)
     fk = _python_kernel(fk_kernel, spec.dof)
     pose = spec.task == "pose"
@@ -74,8 +75,8 @@ def start_table(spec, fk_kernel, rows: int = START_TABLE_ROWS):
         if all(math.isfinite(v) for v in value):  # a start must have a pose to rank
             table_q.append(q)
             table_f.append([_clean(float(v), 6) for v in value])
-    rot_weight = 0.0
-    if pose:
-        reach = max((math.sqrt(sum(v * v for v in f[9:])) for f in table_f), default=1.0)
-        rot_weight = _clean((0.2 * max(reach, 1e-3)) ** 2, 6)
-    return table_q, table_f, rot_weight
+    # reach: the farthest tabled tool position (pose) or task value (vector) from the origin
+    reach = max((math.sqrt(sum(v * v for v in (f[9:] if pose else f))) for f in table_f), default=1.0)
+    reach = max(reach, 1e-3)
+    rot_weight = _clean((0.2 * reach) ** 2, 6) if pose else 0.0
+    return table_q, table_f, rot_weight, float(f"{1e-4 * reach * reach:.3g}")

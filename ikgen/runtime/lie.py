@@ -151,14 +151,16 @@ def vector_residual(F, target, frame, J, e, weights, work):
 
 
 @numba.njit
-def pose_start_rank(F, target, frame, weights, table_f, rot_weight, dist):
+def pose_start_rank(F, target, frame, weights, table_f, rot_weight, near, dist):
     """Distances of a start table's poses to a pose target. F, target: (4, 4) T_base_tool at q0
     and wanted; table_f: (12, K) the table's poses by column (rotation row-major, then
-    position), so that the K distances vectorise; dist: (K,) out. Returns q0's distance.
+    position), so that the K distances vectorise; dist: (K,) out, filled only when q0's own
+    distance (returned) is at least ``near`` (a warm start skips the ranking).
 
     Distance = sum of w_p^2 dp^2 + rot_weight * mean(w_r^2) * |dR|_F^2: cheap (no rotation
     log) and only an ordering of starts, so the weights of a tool-frame error enter as their
-    mean over the three axes. (Products, not ** 2, which numba lowers to pow calls.)"""
+    mean over the three axes. For the table |dR|_F^2 = 6 - 2 R:R_target (both rotations, the
+    table's to its 1e-6 rounding). Products, not ** 2, which numba lowers to pow calls."""
     if frame == 0:
         w0, w1, w2 = weights[0] * weights[0], weights[1] * weights[1], weights[2] * weights[2]
     else:
@@ -166,38 +168,41 @@ def pose_start_rank(F, target, frame, weights, table_f, rot_weight, dist):
         w1 = w0
         w2 = w0
     wr = rot_weight * (weights[3] * weights[3] + weights[4] * weights[4] + weights[5] * weights[5]) / 3.0
-    K = table_f.shape[1]
     rot = 0.0
     for i in range(3):
         for j in range(3):
             d = F[i, j] - target[i, j]
             rot += d * d
-    x, y, z = F[0, 3] - target[0, 3], F[1, 3] - target[1, 3], F[2, 3] - target[2, 3]
+    px, py, pz = target[0, 3], target[1, 3], target[2, 3]
+    x, y, z = F[0, 3] - px, F[1, 3] - py, F[2, 3] - pz
     d0 = w0 * x * x + w1 * y * y + w2 * z * z + wr * rot
+    if d0 < near:
+        return d0
+    K = table_f.shape[1]
     for k in range(K):
         dist[k] = 0.0
     for i in range(9):
         t = target[i // 3, i % 3]
         for k in range(K):
-            d = table_f[i, k] - t
-            dist[k] += d * d
-    px, py, pz = target[0, 3], target[1, 3], target[2, 3]
+            dist[k] += table_f[i, k] * t
     for k in range(K):
         x, y, z = table_f[9, k] - px, table_f[10, k] - py, table_f[11, k] - pz
-        dist[k] = w0 * x * x + w1 * y * y + w2 * z * z + wr * dist[k]
+        dist[k] = w0 * x * x + w1 * y * y + w2 * z * z + wr * (6.0 - 2.0 * dist[k])
     return d0
 
 
 @numba.njit
-def vector_start_rank(F, target, frame, weights, table_f, rot_weight, dist):
+def vector_start_rank(F, target, frame, weights, table_f, rot_weight, near, dist):
     """Distances of a start table's task values to a vector target: sum of w_i^2 (mu_i -
     target_i)^2; table_f: (m, K) by column; otherwise as pose_start_rank."""
     m = target.shape[0]
-    K = table_f.shape[1]
     d0 = 0.0
     for i in range(m):
         d = F[i] - target[i]
         d0 += weights[i] * weights[i] * d * d
+    if d0 < near:
+        return d0
+    K = table_f.shape[1]
     for k in range(K):
         dist[k] = 0.0
     for i in range(m):

@@ -16,7 +16,8 @@ Packed arguments (few arguments keep the Python -> numba call cheap):
     scratch float64[scratch_size(n, m)]: work space, so that nothing is allocated per solve.
     table_q, table_f float64[K, n], float64[12 or m, K]: the module's start table, configurations
                         and (by column) their poses (rotation row-major, position) or task values;
-                        rot_weight (m^2 per unit |dR|_F^2) ranks them (lie.pose_start_rank).
+                        rot_weight (m^2 per unit |dR|_F^2) ranks them (lie.pose_start_rank);
+                        a q0 nearer than table_near is kept without ranking the table.
 """
 from __future__ import annotations
 
@@ -236,14 +237,14 @@ def _better(within, err, have_best, best_within, best):
 
 
 @numba.njit(inline="always")  # inlined into each generated entry point: the kernels become static calls
-def solve(fkj, residual, rank, n, m, lower, upper, continuous, hold, table_q, table_f, rot_weight, target, q0,
-          params, iparams, F, J, scratch, q_out, info, hist):
+def solve(fkj, residual, rank, n, m, lower, upper, continuous, hold, table_q, table_f, rot_weight, table_near,
+          target, q0, params, iparams, F, J, scratch, q_out, info, hist):
     """Solve residual(fk(q)) = 0 from q0; see the module docstring for the packed arguments.
 
     fkj(q, F, J) fills the task value F and Jacobian J at q; residual(F, target, frame, J, e,
     weights, work) fills e and returns (error, position error, orientation error); rank(F, target,
-    frame, weights, table_f, rot_weight, dist) fills the start table's distances to the target
-    and returns q0's (lie.pose_start_rank).
+    frame, weights, table_f, rot_weight, near, dist) returns q0's distance to the target and fills
+    the start table's when q0's is at least near (lie.pose_start_rank).
     scratch: float64[scratch_size(n, m)] work space (nothing is allocated here, so a solve
     called from Python costs no allocation). The answer written to q_out is the best iterate
     found (within limits when one was); status CONVERGED means its own FK matched the target
@@ -323,6 +324,7 @@ def solve(fkj, residual, rank, n, m, lower, upper, continuous, hold, table_q, ta
     have_best = False
     polishing = False
     ranked = not use_table
+    filled = False  # dist holds the table's distances
     last_d = -np.inf  # the last table row used as a start, and its distance
     last_row = -1
 
@@ -331,13 +333,15 @@ def solve(fkj, residual, rank, n, m, lower, upper, continuous, hold, table_q, ta
         evals += 1
         if not ranked:
             # Start table: from a uniform random q0 only ~45 % of UR5 starts converge; from the
-            # nearest of 64 tabled poses ~67 % do, in fewer iterations. q0 is kept when its own
-            # pose is the nearer one (a warm start in a control loop always is); the restarts
-            # then take the next nearest rows before random draws.
+            # nearest of 128 tabled poses ~70 % do, in fewer iterations. q0 is kept when its own
+            # pose is the nearer one, and a warm start (nearer than table_near, ~1 % of the
+            # reach) without ranking (~0.3 us); the restarts take the next nearest rows, then
+            # random draws.
             ranked = True
-            d0 = rank(F, target, frame, weights, table_f, rot_weight, dist)
-            row = _next_nearest(dist, table_rows, last_d, last_row)
-            if dist[row] < d0:
+            d0 = rank(F, target, frame, weights, table_f, rot_weight, table_near, dist)
+            filled = d0 >= table_near
+            row = _next_nearest(dist, table_rows, last_d, last_row) if filled else -1
+            if row >= 0 and dist[row] < d0:
                 last_d = dist[row]
                 last_row = row
                 for i in range(n):
@@ -458,6 +462,9 @@ def solve(fkj, residual, rank, n, m, lower, upper, continuous, hold, table_q, ta
             status = TIMEOUT
             break
         restarts += 1
+        if use_table and not filled:  # q0 was a warm start that failed: rank the table now
+            rank(F, target, frame, weights, table_f, rot_weight, -1.0, dist)
+            filled = True
         row = _next_nearest(dist, table_rows, last_d, last_row) if use_table else -1
         if row >= 0:  # the next nearest table row, then random draws once the table is used up
             last_d = dist[row]

@@ -2,7 +2,7 @@
 (plain Python: the code generator imports it without numba)."""
 from __future__ import annotations
 
-STALL_WINDOW = 3  # iterations over which a DLS start must cut its error by 10 % (loop.py)
+STALL_WINDOW = 2  # iterations over which a DLS start must cut its error by 20 % (loop.py)
 START_TABLE_ROWS = 128  # configurations in a generated module's start table (codegen/starts.py)
 
 

@@ -42,9 +42,11 @@ _LAMBDA_MAX = 1e12   # relative damping beyond which a start is declared stuck
 _LAMBDA_MIN = 1e-15  # relative floor: keeps A SPD, small enough not to slow quadratic convergence
 # A start whose error fell by less than _STALL_DROP over the last _STALL_WINDOW iterations sits in
 # a local minimum (traced on the UR5: such plateaus do not recover); restart instead of waiting.
-# Scanned on 1000 UR5 problems: (3, 10%) needs 18 iterations on average, (4, 5%) 20, (6, 2%) 24
-# (the window lives in layout.py, which sizes the scratch buffer).
-_STALL_DROP = 0.1
+# Scanned on 1000 UR5 and 1000 Panda problems with the start table (mean iterations): (2, 20%)
+# 12.0 / 11.1, (2, 10%) 12.2 / 11.2, (3, 10%) 12.6 / 11.5, (3, 5%) 12.8 / 11.6, (4, 10%) 12.9 / 11.6;
+# (2, 20%) was 2-6 % better than (3, 10%) on every robot in robots/ at 100 % success (the
+# window lives in layout.py, which sizes the scratch buffer).
+_STALL_DROP = 0.2
 
 
 @intrinsic

@@ -335,7 +335,7 @@ def solve(fkj, residual, rank, n, m, lower, upper, continuous, hold, table_q, ta
         evals += 1
         if not ranked:
             # Start table: from a uniform random q0 only ~45 % of UR5 starts converge; from the
-            # nearest of 128 tabled poses ~70 % do, in fewer iterations. q0 is kept when its own
+            # nearest of 128 tabled poses 67 % do, in fewer iterations. q0 is kept when its own
             # pose is the nearer one, and a warm start (nearer than table_near, ~1 % of the
             # reach) without ranking (~0.3 us); the restarts take the next nearest rows, then
             # random draws.

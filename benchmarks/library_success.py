@@ -5,12 +5,13 @@ start q0 = a second independent draw; robot.ik(target, q0=q0, tol=1e-10) with th
 defaults. Success: from FK of the answer, position error < 1e-9 m (max |e_i| for vector tasks),
 rotation angle |log(R_target^T R)| < 1e-9 rad, and the answer within the joint limits.
 
-    PYTHONPATH=. python benchmarks/library_success.py [N] [robot ...]
+    PYTHONPATH=. python benchmarks/library_success.py [N] [robot ...] [--out DIR]
 
-Writes benchmarks/results/library_success.md and library_success.json.
+Writes benchmarks/results/library_success.md and library_success.json (or --out DIR).
 """
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -47,8 +48,16 @@ def measure(robot, n, seed=0):
 
 
 def main(argv):
-    n = int(argv[0]) if argv else 200
-    names = set(argv[1:])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("n", nargs="?", type=int, default=200, help="problems per robot (default 200)")
+    ap.add_argument("robots", nargs="*", help="robot names (default: every robot in robots/)")
+    ap.add_argument("--out", default=None, help="results folder (default benchmarks/results)")
+    args = ap.parse_intermixed_args(argv)
+    n = args.n
+    names = set(args.robots)
+    known = {yaml.safe_load(p.read_text())["name"] for p in (ROOT / "robots").glob("*.yaml")}
+    if names - known:
+        ap.error(f"unknown robot(s) {', '.join(sorted(names - known))}; known: {', '.join(sorted(known))}")
     report = _common.Report("library_success", f"IK success per robot (benchmarks/library_success.py {n})")
     report.line("Target = FK of a uniform draw within limits, start = an independent draw, robot.ik defaults "
                 "(tol 1e-10, DLS, restarts on); success = position < 1e-9 m, rotation < 1e-9 rad, within "
@@ -71,7 +80,7 @@ def main(argv):
     info = _common.machine_info()
     for line in _common.machine_lines(info):
         report.line(line)
-    report.save({"benchmark": "library_success", "n": n, "machine": info, "robots": data})
+    report.save({"benchmark": "library_success", "n": n, "machine": info, "robots": data}, args.out)
 
 
 if __name__ == "__main__":

@@ -255,9 +255,9 @@ class Robot:
         q0: (n,) start (default: mid-limits, 0 for continuous joints). method: "dls" (damped
         least squares, default) or "newton" (the lecture: q += J^-1 dmu). tol: on every
         |dmu_i| (vector) or on the position (m) and rotation (rad) error norms (pose).
-        max_iter: total iterations over all starts (newton 100, dls 5000). max_restarts: random
-        restarts within limits after a failed start (newton 0, dls 500), reproducible through
-        seed. timeout: wall-time budget in seconds for the restarts (None: iterations only).
+        max_iter: total iterations over all starts (newton 100, dls 5000). max_restarts: restarts
+        after a failed start (newton 0, dls 500): the start table's next nearest rows, then random
+        draws within limits, reproducible through seed. timeout: wall-time budget in seconds for the restarts (None: iterations only).
         weights: (m,) per-component weights, 0 masks a component. frame: "base" or "tool", the
         frame of the pose error (and of the weights). history: keep every iterate.
         DLS tuning: damping is lambda0 in lambda = lambda0 * mu * |W e|^2 / 2 (mu doubles while

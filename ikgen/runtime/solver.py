@@ -110,6 +110,7 @@ class Robot:
         self.source = module.SOURCE
         self._fk_shape = (4, 4) if self.task == "pose" else (self.task_dim,)
         self._q_shape = (self.dof,)
+        self._solve_into = module.solve_into  # bound once: ik looks it up at control-loop rates
         self._ws = np.empty(module.WORKSPACE_SIZE)  # the loop's work space, reused by every ik call
         self._info = self._ws[:8]  # the loop writes its info vector here
         self._options_memo = {}  # per robot: params carry this robot's task weights
@@ -291,7 +292,7 @@ class Robot:
         q_out = np.empty(self.dof)
         hist = np.empty((int(iparams[1] + iparams[2] + 1), self.dof + 1)) if history else self._no_history
         ws = self._ws  # reused: the jitted call holds the GIL, so no two solves share it at once
-        self.module.solve_into(target_arr, q0_arr, params, iparams, q_out, ws, hist)
+        self._solve_into(target_arr, q0_arr, params, iparams, q_out, ws, hist)
         status, iterations, restarts, error, position_error, orientation_error, rows, _ = self._info.tolist()
         if status == _loop.INVALID:
             self._target(target, weights)
@@ -299,10 +300,10 @@ class Robot:
             raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
         if history:
             k = int(rows)
-            return IKResult(q_out, status == _loop.CONVERGED, _loop.STATUS_NAMES[int(status)], int(iterations),
+            return IKResult(q_out, status == _CONVERGED, _STATUS_BY_CODE[status], int(iterations),
                             int(restarts), error, position_error, orientation_error,
                             hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())
-        return IKResult(q_out, status == _loop.CONVERGED, _loop.STATUS_NAMES[int(status)], int(iterations),
+        return IKResult(q_out, status == _CONVERGED, _STATUS_BY_CODE[status], int(iterations),
                         int(restarts), error, position_error, orientation_error)
 
     # -- many problems -----------------------------------------------------------------------------
@@ -517,6 +518,8 @@ def _batch_fields(q_out, info):
                 position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy())
 
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
+_CONVERGED = float(_loop.CONVERGED)  # the info vector's status, as the float ik reads it back
+_STATUS_BY_CODE = {float(code): name for code, name in enumerate(_loop.STATUS_NAMES)}
 DLS_MAX_ITER = 5000
 DLS_MAX_RESTARTS = 500
 

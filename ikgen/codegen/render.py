@@ -54,10 +54,9 @@ _runtime.check_module(__file__, RUNTIME_SHA256, SOURCE)
 
 $kernels
 
-# Start table (codegen/starts.py): $table_rows configurations drawn uniformly within the limits
-# and their FK ($table_f_doc), rounded. A DLS solve starts from
-# the row whose pose is nearest its target when that is nearer than q0's, and restarts from the
-# next nearest (loop.solve).
+# Start table (codegen/starts.py): $table_rows configurations drawn uniformly within the limits and
+# their FK ($table_f_doc), rounded. A DLS solve starts from the row whose pose
+# is nearest its target when that is nearer than q0's, and restarts from the next nearest (loop.solve).
 START_Q = $table_q
 START_F = $table_f
 START_ROT_WEIGHT = $rot_weight  # $rot_weight_doc
@@ -97,8 +96,8 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
     F = ws[_F_AT:_J_AT].reshape($value_shape)
     J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
     _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS,
-                START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out,
-                info, hist)
+                START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
+                target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out, info, hist)
 
 
 @numba.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
@@ -123,8 +122,8 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
                 continue
             ip[3] = iparams[3] + i
             _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
-                        HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, targets[i], q0s[i], params, ip, F, J,
-                        scratch, q_out[i], info_out[i], hist)
+                        HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
+                        targets[i], q0s[i], params, ip, F, J, scratch, q_out[i], info_out[i], hist)
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).

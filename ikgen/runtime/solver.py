@@ -258,15 +258,16 @@ class Robot:
         |dmu_i| (vector) or on the position (m) and rotation (rad) error norms (pose).
         max_iter: total iterations over all starts (newton 100, dls 5000). max_restarts: restarts
         after a failed start (newton 0, dls 500): the start table's next nearest rows, then random
-        draws within limits, reproducible through seed. timeout: wall-time budget in seconds for the restarts (None: iterations only).
+        draws within limits, reproducible through seed. timeout: wall-time budget in seconds for
+        the restarts (None: iterations only).
         weights: (m,) per-component weights, 0 masks a component. frame: "base" or "tool", the
         frame of the pose error (and of the weights). history: keep every iterate.
         DLS tuning: damping is lambda0 in lambda = lambda0 * mu * |W e|^2 / 2 (mu doubles while
         the error grows); step_max caps each joint's move per iteration (rad or m); attempt_iter
         is the iterations one start may take before a restart.
-        start_table (dls): start from the nearest entry of the module's table of 64 precomputed
-        configurations (START_Q) when its pose is nearer the target than q0's, and restart from
-        the next nearest before random draws; False: the first start is always q0."""
+        start_table (dls): start from the nearest entry of the module's table of precomputed
+        configurations (START_Q, 128 rows) when its pose is nearer the target than q0's, and
+        restart from the next nearest before random draws; False: the first start is always q0."""
         key = (method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter, timeout, history,
                start_table)
         try:  # the memo inline: this line runs at control-loop rates
@@ -410,11 +411,11 @@ class Robot:
         ws = self._ws
         jumps = []
         for k in range(count):
-            self.module.solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
+            self._solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
             restarted = self._info[0] != _loop.CONVERGED
             if restarted:
                 iparams[3] = seed + k
-                self.module.solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
+                self._solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
             info[k] = self._info
             # continuous joints: the representative nearest the previous value
             delta = np.where(self.continuous, (q_out[k] - previous + np.pi) % (2 * np.pi) - np.pi,

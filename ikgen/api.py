@@ -199,29 +199,46 @@ def import_generated(path):
     return module
 
 
-def load(path, base=None, tip=None):
+def load(path, base=None, tip=None, compiled=False):
     """A :class:`~ikgen.runtime.solver.Robot` for a robot file (.yaml/.urdf) or a generated .py.
 
     Robot files are generated into a content-addressed cache ($IKGEN_CACHE_DIR, default
-    ~/.cache/ikgen), so a changed robot always gets a new module and numba cache."""
-    from ikgen.codegen.write import write_if_changed
-
+    ~/.cache/ikgen), so a changed robot always gets a new module and numba cache.
+    compiled=True: the robot runs on the module's compiled twin (ikgen.compiled), compiled into
+    the cache first if it is not there (20-50 s, once); a new process then starts without
+    importing numba (~0.15 s to its first solve)."""
     path = os.fspath(path)
+    if compiled:
+        if not isinstance(compiled, bool):
+            raise IkgenError(f"compiled: expected True or False, found {compiled!r}")
+        from ikgen.compiled import load_twin
+
+        return load_twin(path if path.endswith(".py") else _cached_module(path, base, tip)).robot
     if path.endswith(".py"):
         return import_generated(path).robot
+    return import_generated(_cached_module(path, base, tip)).robot
+
+
+def _cached_module(path, base=None, tip=None):
+    """The path of the generated module of a robot file in the cache, generated if needed."""
     from ikgen.codegen.header import generator_sha256
+    from ikgen.codegen.write import write_if_changed
     from ikgen.runtime import RUNTIME_SHA256
 
     spec = read_spec(path, base=base, tip=tip)
     key = hashlib.sha256(f"{spec.sha256()}|{generator_sha256()}|{RUNTIME_SHA256}".encode()).hexdigest()[:16]
     target = os.path.join(cache_dir(), f"{spec.name}_{key}.py")
     if os.path.exists(target):
-        try:
-            return import_generated(target).robot
-        except StaleGeneratedError:
-            pass  # a damaged cache entry: regenerate it below
+        from ikgen.codegen.header import body_matches, parse_header
+
+        with open(target, encoding="utf-8") as fh:
+            text = fh.read()
+        header = parse_header(text)
+        if header is not None and body_matches(text, header):
+            return target
+        # a damaged cache entry: regenerate it below
     from ikgen.codegen.render import render_module
     from ikgen.symbolic.model import build_model
 
     write_if_changed(target, render_module(spec, build_model(spec), os.path.basename(path)))
-    return import_generated(target).robot
+    return target

@@ -1,4 +1,4 @@
-"""ikgen's command line: build, solve, check, plot, workspace. Errors: one line on stderr, exit code 2."""
+"""ikgen's command line: build, compile, solve, check, plot, workspace. Errors: one line on stderr, exit code 2."""
 from __future__ import annotations
 
 import argparse
@@ -11,12 +11,22 @@ from ikgen.errors import IkgenError
 _EPILOG_MAIN = """examples:
   ikgen build robots/planar2r.yaml
   ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton
+  ikgen compile generated/ur5.py
   ikgen check
   ikgen solve robots/planar2r.yaml --target 1 1 --guess 1.0472 1.0472 --method newton --plot newton.png
   ikgen workspace robots/ur5.yaml --out ur5-workspace.png
 """
 _EPILOG_BUILD = """example:
   ikgen build robots/planar2r.yaml robots/ur5.yaml      # writes generated/planar2r.py, generated/ur5.py
+"""
+_EPILOG_COMPILE = """compiles the generated module's kernels ahead of time (numba.pycc; needs gcc and the Python
+headers) into the cache ($IKGEN_CACHE_DIR, default ~/.cache/ikgen). A program then loads the robot
+without importing numba, ~0.15 s from start to its first solve:
+  robot = ikgen.load("generated/ur5.py", compiled=True)
+A rebuilt robot gets a new twin (the cache is keyed by the module's contents).
+
+example:
+  ikgen compile generated/ur5.py robots/planar2r.yaml
 """
 _EPILOG_SOLVE = """targets:
   vector robots (FK-expression form): --target with one value per task coordinate
@@ -68,7 +78,7 @@ def _parser():
                                 "sympy -> numba kernels + a shared jitted Newton/DLS loop.",
                                 epilog=_EPILOG_MAIN, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--version", action="version", version=f"ikgen {ikgen.__version__}")
-    sub = p.add_subparsers(dest="command", metavar="{build,solve,check,plot,workspace}")
+    sub = p.add_subparsers(dest="command", metavar="{build,compile,solve,check,plot,workspace}")
 
     b = sub.add_parser("build", help="generate numba kernels for robot files", epilog=_EPILOG_BUILD,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -77,6 +87,13 @@ def _parser():
     b.add_argument("--base", metavar="LINK", help="URDF: the chain's base link (default: the root)")
     b.add_argument("--tip", metavar="LINK", help="URDF: the chain's tip link (default: the only leaf)")
     b.add_argument("--quiet", action="store_true", help="print nothing on success")
+
+    k = sub.add_parser("compile", help="compile generated modules ahead of time (start without numba)",
+                       epilog=_EPILOG_COMPILE, formatter_class=argparse.RawDescriptionHelpFormatter)
+    k.add_argument("files", nargs="+", metavar="FILE", help="generated modules (.py) or robot files (.yaml, .urdf)")
+    k.add_argument("--base", metavar="LINK", help="URDF: the chain's base link")
+    k.add_argument("--tip", metavar="LINK", help="URDF: the chain's tip link")
+    k.add_argument("--quiet", action="store_true", help="print nothing on success")
 
     s = sub.add_parser("solve", help="solve one IK problem", epilog=_EPILOG_SOLVE,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -95,6 +112,8 @@ def _parser():
     s.add_argument("--no-start-table", action="store_true",
                    help="dls: always start from --guess (default: from the module's start-table entry "
                         "nearest the target when it is nearer than the guess)")
+    s.add_argument("--compiled", action="store_true",
+                   help="solve on the module's compiled twin (compiled first when missing; see: ikgen compile)")
     s.add_argument("--base", metavar="LINK", help="URDF: base link")
     s.add_argument("--tip", metavar="LINK", help="URDF: tip link")
     s.add_argument("--timeout", type=float, default=None, metavar="S",
@@ -174,6 +193,22 @@ def _cmd_build(args):
     return 0
 
 
+def _cmd_compile(args):
+    from ikgen.api import _cached_module
+    from ikgen.compiled import timed_compile
+    from ikgen.progress import Progress
+
+    paths = [f if f.endswith(".py") else _cached_module(f, args.base, args.tip) for f in args.files]
+    for i, (source, path) in enumerate(zip(args.files, paths)):
+        with Progress("compile", enabled=not args.quiet) as progress:
+            def stage(name, i=i, source=source):
+                progress(i, len(paths), f"{source}: {name}")
+            folder, seconds, compiled_now = timed_compile(path, stage=stage)
+        if not args.quiet:
+            print(f"{source}: {f'compiled in {seconds:.1f} s' if compiled_now else 'up to date'} -> {folder}")
+    return 0
+
+
 #: Python argument names in SolverInputError messages -> the solve flags that set them.
 _FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts", "tol": "--tol",
           "seed": "--seed", "method": "--method", "quat_xyzw": "--quat", "quat_wxyz": "--quat-wxyz",
@@ -191,7 +226,7 @@ def _cmd_solve(args):
                 plot.check_path(path)
         if args.animate:
             plot.check_path(args.animate, gif=True)
-    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    robot = ikgen.load(args.file, base=args.base, tip=args.tip, compiled=args.compiled)
     try:
         target = _target_from_args(robot, args)
         if args.all:
@@ -289,7 +324,7 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
-        commands = {"build": _cmd_build, "solve": _cmd_solve, "check": _cmd_check, "plot": _cmd_plot,
+        commands = {"build": _cmd_build, "compile": _cmd_compile, "solve": _cmd_solve, "check": _cmd_check, "plot": _cmd_plot,
                     "workspace": _cmd_workspace}
         return commands[args.command](args)
     except IkgenError as exc:

@@ -14,6 +14,8 @@ import math
 import numba
 import numpy as np
 
+from ikgen.runtime.rotations import matrix_to_quat, quat_to_matrix, rpy_to_matrix  # noqa: F401  (re-exported)
+
 
 @numba.njit(inline="always")
 def _log_entries(r00, r01, r02, r10, r11, r12, r20, r21, r22):
@@ -243,6 +245,27 @@ def all_finite(values):
     return True
 
 
+@numba.njit(cache=True)
+def poses_ok(T):
+    """True when every (4, 4) in T (N, 4, 4) is a valid pose target (see pose_target_ok)."""
+    for k in range(T.shape[0]):
+        if not pose_target_ok(T[k]):
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def first_outside(qs, lower, upper, continuous):
+    """k * n + i for the first entry (row k, joint i) of qs (N, n) outside its limits by more than
+    1e-12, or -1 (one integer: the compiled twin of a module exports this with a scalar result)."""
+    n = qs.shape[1]
+    for k in range(qs.shape[0]):
+        for i in range(n):
+            if not continuous[i] and (qs[k, i] < lower[i] - 1e-12 or qs[k, i] > upper[i] + 1e-12):
+                return k * n + i
+    return -1
+
+
 # -- numpy helpers for the Python side (targets, checks, tests) ---------------------------------
 def rotation_log_np(R) -> np.ndarray:
     """numpy wrapper of :func:`rotation_log` for one (3, 3) rotation."""
@@ -254,40 +277,3 @@ def rotation_log_np(R) -> np.ndarray:
 def rotation_error(R_a, R_b) -> float:
     """Angle (rad) of R_a^T R_b, accurate for tiny and near-pi angles."""
     return float(np.linalg.norm(rotation_log_np(np.asarray(R_a).T @ np.asarray(R_b))))
-
-
-def quat_to_matrix(qx, qy, qz, qw) -> np.ndarray:
-    """Unit quaternion (x, y, z, w) -> (3, 3) rotation."""
-    return np.array([
-        [1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
-        [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
-        [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]])
-
-
-def matrix_to_quat(R) -> np.ndarray:
-    """(3, 3) rotation -> unit quaternion (x, y, z, w) with w >= 0 (Shepperd's method)."""
-    R = np.asarray(R, dtype=float)
-    tr = R[0, 0] + R[1, 1] + R[2, 2]
-    if tr > 0:
-        s = 2.0 * math.sqrt(tr + 1.0)
-        q = np.array([(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, 0.25 * s])
-    elif R[0, 0] > R[1, 1] and R[0, 0] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
-        q = np.array([0.25 * s, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s, (R[2, 1] - R[1, 2]) / s])
-    elif R[1, 1] > R[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + R[1, 1] - R[0, 0] - R[2, 2])
-        q = np.array([(R[0, 1] + R[1, 0]) / s, 0.25 * s, (R[1, 2] + R[2, 1]) / s, (R[0, 2] - R[2, 0]) / s])
-    else:
-        s = 2.0 * math.sqrt(1.0 + R[2, 2] - R[0, 0] - R[1, 1])
-        q = np.array([(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, 0.25 * s, (R[1, 0] - R[0, 1]) / s])
-    q /= np.linalg.norm(q)
-    return -q if q[3] < 0 else q
-
-
-def rpy_to_matrix(roll, pitch, yaw) -> np.ndarray:
-    """URDF/ROS fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    cr, sr, cp, sp_, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
-                               math.cos(yaw), math.sin(yaw))
-    return np.array([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
-                     [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
-                     [-sp_, cp * sr, cp * cr]])

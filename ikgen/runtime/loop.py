@@ -29,14 +29,23 @@ from llvmlite import ir
 from numba.core import cgutils, types
 from numba.extending import intrinsic
 
-from ikgen.runtime.layout import START_TABLE_ROWS as _START_TABLE_ROWS
+from ikgen.runtime.codes import (  # noqa: F401  (re-exported: loop.CONVERGED etc.)
+    CONVERGED,
+    DLS,
+    INVALID,
+    MAX_ITER,
+    NEWTON,
+    NONFINITE,
+    OUT_OF_LIMITS,
+    SINGULAR,
+    STALLED,
+    STATUS_NAMES,
+    TIMEOUT,
+)
 from ikgen.runtime.layout import STALL_WINDOW as _STALL_WINDOW
+from ikgen.runtime.layout import START_TABLE_ROWS as _START_TABLE_ROWS
 from ikgen.runtime.linalg import ldl_solve, lu_solve
 
-CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE, TIMEOUT, INVALID = 0, 1, 2, 3, 4, 5, 6, 7
-STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite", "timeout",
-                "invalid_input")
-NEWTON, DLS = 0, 1
 TWO_PI = 2.0 * math.pi
 _LAMBDA_MAX = 1e12   # relative damping beyond which a start is declared stuck
 _LAMBDA_MIN = 1e-15  # relative floor: keeps A SPD, small enough not to slow quadratic convergence

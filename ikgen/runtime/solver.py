@@ -2,6 +2,10 @@
 
 Not converging is a result (``IKResult.converged`` is False, with the closest q found and
 its error), never an exception; bad requests raise :class:`~ikgen.errors.SolverInputError`.
+
+This module does not import numba: a robot backed by a compiled twin (``ikgen.compiled``)
+starts without it. The jitted checks the facade uses come from the robot's module
+(``_checks``), compiled into the twin or imported from ``ikgen.runtime.lie``.
 """
 from __future__ import annotations
 
@@ -9,14 +13,12 @@ import math
 import numbers
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 from ikgen.errors import SolverInputError, did_you_mean
-from ikgen.runtime import lie as _lie
-from ikgen.runtime import loop as _loop
+from ikgen.runtime import codes as _codes
 
-METHODS = {"newton": _loop.NEWTON, "dls": _loop.DLS}
+METHODS = {"newton": _codes.NEWTON, "dls": _codes.DLS}
 FRAMES = {"base": 0, "tool": 1}
 MAX_ITER = 10_000_000        # iteration budgets beyond this are a typo (and overflow int64 if huge)
 MAX_HISTORY_ROWS = 1_000_000  # history=True allocates max_iter + max_restarts + 1 rows up front
@@ -62,7 +64,7 @@ def _complex(value) -> bool:
         return False
 
 
-def _as_float_array(value, what):
+def _as_float_array(value, what, all_finite):
     if type(value) is np.ndarray and value.dtype == np.float64:
         arr = value  # the common case in control loops: no conversion, no copy
     else:
@@ -72,7 +74,7 @@ def _as_float_array(value, what):
             arr = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError, OverflowError):
             raise SolverInputError(f"{what}: expected numbers, found {_short(value)}") from None
-    if not _lie.all_finite(arr.reshape(-1)):
+    if not all_finite(arr.ravel()):  # ravel: C-contiguous (a compiled twin reads it unchecked)
         raise SolverInputError(f"{what}: every entry must be finite, found {_short(arr.tolist())}")
     return arr
 
@@ -110,7 +112,11 @@ class Robot:
         self.source = module.SOURCE
         self._fk_shape = (4, 4) if self.task == "pose" else (self.task_dim,)
         self._q_shape = (self.dof,)
-        self._solve_into = module.solve_into  # bound once: ik looks it up at control-loop rates
+        # bound once: ik looks it up at control-loop rates; a compiled twin's unchecked entry point
+        # (the facade passes it only arrays of the right dtype, layout and shape)
+        self._kernels = getattr(module, "_UNCHECKED", module)
+        self._solve_into = self._kernels.solve_into
+        self._all_finite, self._poses_ok, self._first_outside = _checks(module)
         self._ws = np.empty(module.WORKSPACE_SIZE)  # the loop's work space, reused by every ik call
         self._info = self._ws[:8]  # the loop writes its info vector here
         self._options_memo = {}  # per robot: params carry this robot's task weights
@@ -123,7 +129,7 @@ class Robot:
 
     # -- kinematics ------------------------------------------------------------------------------
     def _q(self, q, what="q"):
-        arr = _as_float_array(q, what)
+        arr = _as_float_array(q, what, self._all_finite)
         if arr.shape != (self.dof,):
             raise SolverInputError(f"{what}: expected {self.dof} joint values {self.joint_names}, "
                                    f"found shape {arr.shape}")
@@ -132,19 +138,19 @@ class Robot:
     def fk(self, q) -> np.ndarray:
         """Task value at q: T_base_tool (4, 4) for pose robots, mu (m,) otherwise."""
         out = np.empty(self._fk_shape)
-        self.module.fk(self._q(q), out)
+        self._kernels.fk(self._q(q), out)
         return out
 
     def jacobian(self, q) -> np.ndarray:
         """(m, n) Jacobian: d(mu)/dq, or the geometric Jacobian in the base frame [v; omega]."""
         out = np.empty((self.task_dim, self.dof))
-        self.module.jacobian(self._q(q), out)
+        self._kernels.jacobian(self._q(q), out)
         return out
 
     def points(self, q) -> np.ndarray:
         """(k, d) positions of the drawable points (joint origins, tool) at q."""
         out = np.empty(self.module.POINTS_SHAPE)
-        self.module.points(self._q(q), out)
+        self._kernels.points(self._q(q), out)
         return out
 
     def within_limits(self, q) -> bool:
@@ -157,7 +163,7 @@ class Robot:
 
     # -- inverse kinematics ------------------------------------------------------------------------
     def _target(self, target, weights):
-        arr = _as_float_array(target, "target")
+        arr = _as_float_array(target, "target", self._all_finite)
         m = self.task_dim
         w = np.ones(m)
         if self.task == "pose":
@@ -169,7 +175,7 @@ class Robot:
             elif arr.shape != (4, 4):
                 raise SolverInputError(f"target: expected a 4x4 pose T_base_tool or a position (3,), "
                                        f"found shape {arr.shape}")
-            elif not _poses_ok(arr.reshape(1, 4, 4)):
+            elif not self._poses_ok(np.ascontiguousarray(arr).reshape(1, 4, 4)):
                 raise SolverInputError("target: the rotation part is not orthonormal with det +1 "
                                        "(or the last row is not [0, 0, 0, 1])")
         elif arr.shape != (m,):
@@ -180,7 +186,7 @@ class Robot:
         if weights is None:
             return w  # all ones, or position-only: valid by construction
         m = self.task_dim
-        wa = _as_float_array(weights, "weights")
+        wa = _as_float_array(weights, "weights", self._all_finite)
         if wa.shape != (m,) or np.any(wa < 0):
             raise SolverInputError(f"weights: expected {m} non-negative values {self.task_names}, "
                                    f"found {_short(wa.tolist())}")
@@ -193,7 +199,7 @@ class Robot:
         if q0 is None:
             return self._mid_q0.copy()
         q = self._q(q0, "q0")
-        _, i = _first_outside(q.reshape(1, -1), self.lower, self.upper, self.continuous)
+        i = self._first_outside(q.reshape(1, -1), self.lower, self.upper, self.continuous)
         if i >= 0:
             raise SolverInputError(f"q0: {self.joint_names[i]} = {q[i]:.6g} is outside its limits "
                                    f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
@@ -295,7 +301,7 @@ class Robot:
         ws = self._ws  # reused: the jitted call holds the GIL, so no two solves share it at once
         self._solve_into(target_arr, q0_arr, params, iparams, q_out, ws, hist)
         status, iterations, restarts, error, position_error, orientation_error, rows, _ = self._info.tolist()
-        if status == _loop.INVALID:
+        if status == _INVALID:
             self._target(target, weights)
             self._guess(q0)
             raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
@@ -310,7 +316,7 @@ class Robot:
     # -- many problems -----------------------------------------------------------------------------
     def _targets(self, targets, weights):
         """(N, ...) validated targets and the (m,) weights shared by all of them."""
-        arr = _as_float_array(targets, "targets")
+        arr = _as_float_array(targets, "targets", self._all_finite)
         m = self.task_dim
         w = np.ones(m)
         if self.task == "pose":
@@ -321,7 +327,7 @@ class Robot:
                 w[3:] = 0.0
             elif arr.ndim != 3 or arr.shape[1:] != (4, 4):
                 raise SolverInputError(f"targets: expected (N, 4, 4) poses or (N, 3) positions, found shape {arr.shape}")
-            elif not _poses_ok(arr):
+            elif not self._poses_ok(np.ascontiguousarray(arr)):
                 raise SolverInputError("targets: a rotation part is not orthonormal with det +1 "
                                        "(or a last row is not [0, 0, 0, 1])")
         elif arr.ndim != 2 or arr.shape[1] != m:
@@ -331,17 +337,18 @@ class Robot:
     def _guesses(self, q0, count):
         if q0 is None:
             return np.tile(self._mid_q0, (count, 1))
-        arr = _as_float_array(q0, "q0")
+        arr = _as_float_array(q0, "q0", self._all_finite)
         if arr.shape == (self.dof,):
             arr = np.tile(arr, (count, 1))
         if arr.shape != (count, self.dof):
             raise SolverInputError(f"q0: expected ({self.dof},) or ({count}, {self.dof}) joint values, "
                                    f"found shape {arr.shape}")
-        k, i = _first_outside(arr, self.lower, self.upper, self.continuous)
-        if i >= 0:
+        arr = np.ascontiguousarray(arr)
+        k, i = divmod(self._first_outside(arr, self.lower, self.upper, self.continuous), self.dof)
+        if k >= 0:
             raise SolverInputError(f"q0: {self.joint_names[i]} = {arr[k, i]:.6g} is outside its limits "
                                    f"[{self.lower[i]:.6g}, {self.upper[i]:.6g}]")
-        return np.ascontiguousarray(arr)
+        return arr
 
     def ik_batch(self, targets, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
                  weights=None, frame="base", damping=0.1, step_max=3.0, attempt_iter=50,
@@ -362,6 +369,8 @@ class Robot:
         q_out = np.empty((count, self.dof))
         info = np.empty((count, 8))
         if count:
+            import numba  # the batch solver is numba's parallel code, also for a compiled twin
+
             previous = numba.get_num_threads()
             if threads is not None:
                 if not _is_int(threads) or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
@@ -412,7 +421,7 @@ class Robot:
         jumps = []
         for k in range(count):
             self._solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
-            restarted = self._info[0] != _loop.CONVERGED
+            restarted = self._info[0] != _CONVERGED
             if restarted:
                 iparams[3] = seed + k
                 self._solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
@@ -428,8 +437,10 @@ class Robot:
 
     def ik_all(self, target, attempts=64, seed=0, tol=1e-10, weights=None, frame="base",
                distinct_tol=1e-6, max_iter=None) -> list:
-        """The distinct solutions found from ``attempts`` random starts within the limits (in
-        parallel), each verified by FK and within limits, sorted by their joint values.
+        """The distinct solutions found from ``attempts`` random starts within the limits, each
+        verified by FK and within limits, sorted by their joint values. The starts run one after
+        another in one jitted call each (64 take well under a millisecond), so ik_all needs no
+        parallel kernel: nothing more to compile, and a compiled twin runs it without numba.
 
         Revolute joints are compared modulo 2 pi (q and q + 2 pi are one configuration of the arm);
         two solutions are distinct when some joint differs by more than ``distinct_tol``."""
@@ -438,9 +449,15 @@ class Robot:
         target_arr, w = self._target(target, weights)
         rng = np.random.default_rng(seed)
         starts = np.array([self.random_q(rng) for _ in range(attempts)])
-        batch = self.ik_batch(np.repeat(target_arr[None], attempts, axis=0), q0=starts, tol=tol, seed=seed,
-                              max_restarts=0, max_iter=max_iter or 100, frame=frame, start_table=False,
-                              weights=w)  # w carries the mask of a position-only target
+        params, iparams = self._options("dls", tol, 100 if max_iter is None else max_iter, 0, seed, frame, 0.1, 3.0,
+                                        50, None, False, False)  # one start each, never the table
+        params = _with_weights(params, w)  # w carries the mask of a position-only target
+        q_out = np.empty((attempts, self.dof))
+        info = np.empty((attempts, 8))
+        for i in range(attempts):
+            self._solve_into(target_arr, starts[i], params, iparams, q_out[i], self._ws, self._no_history)
+            info[i] = self._info
+        batch = BatchResult(**_batch_fields(q_out, info))
         found = []
         revolute = np.array([t == "revolute" for t in self.module.JOINT_TYPES])
         for i in np.flatnonzero(batch.converged):
@@ -458,10 +475,12 @@ class Robot:
 
     def _verify(self, q, target, weights, tol):
         """Independent check of an answer: FK at q against the target, in numpy."""
+        from ikgen.runtime.lie import rotation_error
+
         value = self.fk(q)
         if self.task == "pose":
             pos_ok = weights[:3].max() == 0 or np.linalg.norm((target[:3, 3] - value[:3, 3])[weights[:3] > 0]) < tol
-            rot_ok = weights[3:].max() == 0 or _lie.rotation_error(target[:3, :3], value[:3, :3]) < tol
+            rot_ok = weights[3:].max() == 0 or rotation_error(target[:3, :3], value[:3, :3]) < tol
             return bool(pos_ok and rot_ok)
         return bool(np.all(np.abs(target - value)[weights > 0] < tol))
 
@@ -481,11 +500,11 @@ class BatchResult:
 
     @property
     def converged(self) -> np.ndarray:
-        return self.status == _loop.CONVERGED
+        return self.status == _codes.CONVERGED
 
     @property
     def status_names(self) -> list:
-        return [_loop.STATUS_NAMES[s] for s in self.status]
+        return [_codes.STATUS_NAMES[s] for s in self.status]
 
 
 @dataclass
@@ -500,7 +519,7 @@ class PathResult(BatchResult):
         return not self.jumps and bool(self.converged.all())
 
 
-STATUS_NAMES = _loop.STATUS_NAMES
+STATUS_NAMES = _codes.STATUS_NAMES
 
 
 def _with_weights(params, weights):
@@ -519,26 +538,20 @@ def _batch_fields(q_out, info):
                 position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy())
 
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
-_CONVERGED = float(_loop.CONVERGED)  # the info vector's status, as the float ik reads it back
-_STATUS_BY_CODE = {float(code): name for code, name in enumerate(_loop.STATUS_NAMES)}
+_CONVERGED = float(_codes.CONVERGED)  # the info vector's status, as the float ik reads it back
+_INVALID = float(_codes.INVALID)
+_STATUS_BY_CODE = {float(code): name for code, name in enumerate(_codes.STATUS_NAMES)}
 DLS_MAX_ITER = 5000
 DLS_MAX_RESTARTS = 500
 
 
-@numba.njit(cache=True)
-def _poses_ok(T):
-    """True when every (4, 4) in T (N, 4, 4) is a valid pose target (see lie.pose_target_ok)."""
-    for k in range(T.shape[0]):
-        if not _lie.pose_target_ok(T[k]):
-            return False
-    return True
+def _checks(module):
+    """(all_finite, poses_ok, first_outside) for a robot's module: a compiled twin carries its
+    own (``_CHECKS``); a generated module uses the jitted ones of ikgen.runtime.lie (numba is
+    imported by the module already)."""
+    checks = getattr(module, "_CHECKS", None)
+    if checks is not None:
+        return checks
+    from ikgen.runtime import lie
 
-
-@numba.njit(cache=True)
-def _first_outside(qs, lower, upper, continuous):
-    """(row, joint) of the first entry of qs (N, n) outside its limits by more than 1e-12, or (-1, -1)."""
-    for k in range(qs.shape[0]):
-        for i in range(qs.shape[1]):
-            if not continuous[i] and (qs[k, i] < lower[i] - 1e-12 or qs[k, i] > upper[i] + 1e-12):
-                return k, i
-    return -1, -1
+    return lie.all_finite, lie.poses_ok, lie.first_outside

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ikgen.errors import SolverInputError
-from ikgen.runtime.lie import quat_to_matrix, rpy_to_matrix
+from ikgen.runtime.rotations import quat_to_matrix, rpy_to_matrix
 
 
 def _complex(value) -> bool:

@@ -1,0 +1,310 @@
+"""Compiled twins: a generated module's kernels compiled ahead of time into a Python extension.
+
+numba's cached JIT still costs a new process ``import numba`` (~0.2-0.4 s) and the loading of
+its cache on the first call (~0.2-0.4 s). A compiled twin is the same jitted code (the module's
+``solve_into``, ``fk``, ``jacobian``, ``fk_jacobian``, ``points`` and the facade's checks)
+compiled once by ``numba.pycc`` into an extension module in the cache; a process that loads it
+imports only numpy and the extension and answers its first IK in ~0.15 s.
+
+    ikgen compile generated/ur5.py                      # once (20-50 s), or on first use:
+    robot = ikgen.load("generated/ur5.py", compiled=True)
+
+A twin lives in ``<cache>/compiled/<name>_<key>/`` with a ``meta.json`` of the module's
+constants. The key hashes the generated module's body, the ikgen runtime and the Python ABI, so a
+rebuilt robot (another link length) or another ikgen gets a new twin, never a stale one.
+``ik_batch`` (numba's parallel code, which pycc cannot compile) and any attribute the twin does
+not carry are taken from the generated module itself, imported with numba on first use.
+
+The extension's functions trust their arguments (no type dispatch): ``CompiledModule`` exposes
+checked wrappers with the generated module's names; ``Robot`` calls the unchecked ones with
+arrays it made itself.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.machinery
+import importlib.util
+import json
+import os
+import shutil
+import sys
+import tempfile
+import time
+import warnings
+
+import numpy as np
+
+from ikgen.errors import IkgenError, StaleGeneratedError
+
+TWIN_FORMAT = 1
+META = "meta.json"
+# constants of a generated module that the facade (and users) read; the start table and the
+# kernels' layout offsets are compiled into the extension
+_CONSTANTS = ("FORMAT_VERSION", "NAME", "SOURCE", "SOURCE_SHA256", "GENERATOR_SHA256", "RUNTIME_SHA256",
+              "DESCRIPTION", "DOF", "JOINT_NAMES", "JOINT_TYPES", "HOLD_AT_LIMITS", "TASK", "TASK_NAMES",
+              "TASK_DIM", "POINT_NAMES", "POINTS_SHAPE", "OPS", "WORKSPACE_SIZE")
+_ARRAYS = {"Q_LOWER": "float64", "Q_UPPER": "float64", "CONTINUOUS": "bool"}
+_TUPLES = ("JOINT_NAMES", "JOINT_TYPES", "TASK_NAMES", "POINT_NAMES", "POINTS_SHAPE")
+
+
+def _read_header(path):
+    """(text, header) of a generated module; StaleGeneratedError when it is not one or was edited."""
+    from ikgen.codegen.header import body_matches, parse_header
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+    except OSError as exc:
+        raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
+    header = parse_header(text)
+    if header is None:
+        raise StaleGeneratedError(f"{path}: has no ikgen header; it is not a generated module")
+    if not body_matches(text, header):
+        raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); regenerate it with ikgen build")
+    return text, header
+
+
+def _stem(path):
+    return os.path.splitext(os.path.basename(path))[0]
+
+
+def twin_dir(path, header=None):
+    """The cache folder of the compiled twin of the generated module at ``path`` (may not exist)."""
+    from ikgen.api import cache_dir
+    from ikgen.runtime import RUNTIME_SHA256
+
+    if header is None:
+        header = _read_header(path)[1]
+    suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
+    key = hashlib.sha256(f"{TWIN_FORMAT}|{header['body']}|{header['runtime']}|{RUNTIME_SHA256}|{suffix}"
+                         .encode()).hexdigest()[:16]
+    return os.path.join(cache_dir(), "compiled", f"{_stem(path)}_{key}")
+
+
+def _extension_name(folder):
+    return "_ikgen_twin_" + os.path.basename(folder)
+
+
+def _signatures(task):
+    """pycc signatures of the exported kernels for a pose or vector task."""
+    value = "f8[:,::1]" if task == "pose" else "f8[::1]"  # T (4, 4) or mu (m,)
+    return {
+        "solve_into": f"void({value}, f8[::1], f8[::1], i8[::1], f8[::1], f8[::1], f8[:,::1])",
+        "fk": f"void(f8[::1], {value})",
+        "jacobian": "void(f8[::1], f8[:,::1])",
+        "fk_jacobian": f"void(f8[::1], {value}, f8[:,::1])",
+        "points": "void(f8[::1], f8[:,::1])",
+        "all_finite": "b1(f8[::1])",
+        "poses_ok": "b1(f8[:,:,::1])",
+        "first_outside": "i8(f8[:,::1], f8[::1], f8[::1], b1[::1])",
+    }
+
+
+def _exports(module):
+    """Python functions for pycc to export, each calling one jitted function (compiled inline)."""
+    from ikgen.runtime import lie
+
+    solve, fk, jac, fkj, pts = module.solve_into, module.fk, module.jacobian, module.fk_jacobian, module.points
+    finite, poses, outside = lie.all_finite, lie.poses_ok, lie.first_outside
+
+    def solve_into(target, q0, params, iparams, q_out, ws, hist):
+        solve(target, q0, params, iparams, q_out, ws, hist)
+
+    def fk_(q, out):
+        fk(q, out)
+
+    def jacobian(q, out):
+        jac(q, out)
+
+    def fk_jacobian(q, out, J_out):
+        fkj(q, out, J_out)
+
+    def points(q, out):
+        pts(q, out)
+
+    def all_finite(values):
+        return finite(values)
+
+    def poses_ok(T):
+        return poses(T)
+
+    def first_outside(qs, lower, upper, continuous):
+        return outside(qs, lower, upper, continuous)
+
+    return {"solve_into": solve_into, "fk": fk_, "jacobian": jacobian, "fk_jacobian": fk_jacobian,
+            "points": points, "all_finite": all_finite, "poses_ok": poses_ok, "first_outside": first_outside}
+
+
+def _meta(module, path, header):
+    meta = {"twin_format": TWIN_FORMAT, "body_sha256": header["body"], "generated": os.path.abspath(path)}
+    for name in _CONSTANTS:
+        value = getattr(module, name)
+        meta[name] = list(value) if isinstance(value, tuple) else value
+    for name in _ARRAYS:
+        meta[name] = np.asarray(getattr(module, name)).tolist()  # floats round-trip exactly through json
+    return meta
+
+
+def compile_twin(path, stage=None) -> str:
+    """Compile the twin of the generated module at ``path`` into the cache (when it is not there
+    already) -> its folder. Imports the module (numba JIT) and runs numba.pycc and the C compiler;
+    the folder appears complete or not at all."""
+    from ikgen.api import import_generated
+
+    stage = stage or (lambda name: None)
+    path = os.fspath(path)
+    _, header = _read_header(path)
+    folder = twin_dir(path, header)
+    if os.path.exists(os.path.join(folder, META)):
+        return folder
+    stage("importing the generated module (numba JIT)")
+    module = import_generated(path)
+    stage("compiling the extension (numba.pycc)")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # pycc's pending deprecation notice (pyproject bounds numba)
+            from numba.pycc import CC
+    except ImportError as exc:
+        raise IkgenError(f"{path}: cannot compile a twin: numba.pycc is not available ({exc}); "
+                         "install a numba that ships it (pip install 'numba<0.69')") from None
+    parent = os.path.dirname(folder)
+    os.makedirs(parent, exist_ok=True)
+    work = tempfile.mkdtemp(prefix=".building-", dir=parent)
+    os.chmod(work, 0o755)  # mkdtemp makes it private; the cache is readable like numba's
+    try:
+        try:
+            cc = CC(_extension_name(folder))  # checks for a C compiler
+            cc.output_dir = work
+            cc.verbose = False
+            functions = _exports(module)
+            for name, signature in _signatures(module.TASK).items():
+                cc.export(name, signature)(functions[name])
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                cc.compile()
+        except Exception as exc:  # the C compiler or linker failed (numba's own errors pass through)
+            detail = (str(exc).strip().splitlines() or [type(exc).__name__])[0][:160]
+            raise IkgenError(f"{path}: compiling the twin failed ({detail}); it needs a C compiler (gcc) and the "
+                             "Python headers (Debian: apt install gcc python3-dev)") from None
+        with open(os.path.join(work, META), "w", encoding="utf-8") as fh:
+            json.dump(_meta(module, path, header), fh, indent=1, sort_keys=True)
+            fh.write("\n")
+        try:
+            os.rename(work, folder)
+        except OSError:  # another process finished the same twin first: keep theirs
+            if not os.path.exists(os.path.join(folder, META)):
+                raise
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    return folder
+
+
+class CompiledModule:
+    """A generated module's compiled twin, with the module's names: constants, the checked
+    kernels (fk, jacobian, fk_jacobian, points, solve_into: arrays of the wrong dtype, layout or
+    shape raise TypeError), and every other attribute from the generated module itself, imported
+    (with numba) on first use, e.g. ``solve_batch_into``."""
+
+    def __init__(self, path, folder, meta, extension):
+        self.__file__ = os.path.abspath(path)  # the generated module this is the twin of
+        self.__name__ = extension.__name__
+        self._folder = folder
+        self._extension = extension
+        self._jit = None
+        for name in _CONSTANTS:
+            value = meta[name]
+            setattr(self, name, tuple(value) if name in _TUPLES else value)
+        for name, dtype in _ARRAYS.items():
+            setattr(self, name, np.array(meta[name], dtype=dtype))
+        n, m = self.DOF, self.TASK_DIM
+        value = (4, 4) if self.TASK == "pose" else (m,)
+        self._UNCHECKED = extension  # what Robot calls, with arrays it made itself
+        self._CHECKS = (extension.all_finite, extension.poses_ok, extension.first_outside)
+        self.fk = _checked(extension.fk, "fk", ((n,), value))
+        self.jacobian = _checked(extension.jacobian, "jacobian", ((n,), (m, n)))
+        self.fk_jacobian = _checked(extension.fk_jacobian, "fk_jacobian", ((n,), value, (m, n)))
+        self.points = _checked(extension.points, "points", ((n,), self.POINTS_SHAPE))
+        self.solve_into = _checked(extension.solve_into, "solve_into", (value, (n,), 1, 1, (n,), 1, 2),
+                                   int_args=(3,))
+        from ikgen.runtime.solver import Robot
+
+        self.robot = Robot(self)
+
+    def __repr__(self):
+        return f"<ikgen compiled twin of {self.__file__!r} in {self._folder!r}>"
+
+    def __getattr__(self, name):  # only for names the twin does not carry
+        if name.startswith("__"):
+            raise AttributeError(name)
+        if self._jit is None:
+            from ikgen.api import import_generated
+
+            self._jit = import_generated(self.__file__)
+        return getattr(self._jit, name)
+
+
+def _checked(function, name, shapes, int_args=()):
+    """function, called only with C-contiguous writeable arrays of float64 (int64 at the positions
+    int_args). shapes: per argument, an exact shape (tuple) or a number of dimensions (int) whose
+    sizes the function checks itself."""
+    wanted = []
+    for k, shape in enumerate(shapes):
+        ndim = shape if isinstance(shape, int) else len(shape)
+        exact = None if isinstance(shape, int) else shape
+        wanted.append((np.dtype(np.int64 if k in int_args else np.float64), ndim, exact))
+
+    def call(*args):
+        if len(args) != len(wanted):
+            raise TypeError(f"{name}: expected {len(wanted)} arrays, got {len(args)}")
+        for k, (arg, (dtype, ndim, exact)) in enumerate(zip(args, wanted)):
+            if not (type(arg) is np.ndarray and arg.dtype == dtype and arg.ndim == ndim and arg.flags.c_contiguous
+                    and arg.flags.writeable and (exact is None or arg.shape == exact)):
+                want = f"shape {exact}" if exact is not None else f"{ndim} dimension(s)"
+                raise TypeError(f"{name}: argument {k + 1} must be a C-contiguous writeable {dtype} array of "
+                                f"{want}, found {type(arg).__name__} {getattr(arg, 'dtype', '')} "
+                                f"{getattr(arg, 'shape', '')}")
+        return function(*args)
+
+    call.__name__ = name
+    call.__doc__ = f"{name} of the compiled twin (arguments as in the generated module, checked)."
+    return call
+
+
+def load_twin(path, compile_missing=True, stage=None):
+    """The :class:`CompiledModule` of the generated module at ``path``, compiling it first when
+    it is not in the cache (``compile_missing``; else IkgenError)."""
+    path = os.fspath(path)
+    _, header = _read_header(path)
+    folder = twin_dir(path, header)
+    meta_path = os.path.join(folder, META)
+    if not os.path.exists(meta_path):
+        if not compile_missing:
+            raise IkgenError(f"{path}: no compiled twin in {os.path.dirname(folder)}; run: ikgen compile {path}")
+        compile_twin(path, stage=stage)
+    with open(meta_path, encoding="utf-8") as fh:
+        meta = json.load(fh)
+    name = _extension_name(folder)
+    extension = sys.modules.get(name)
+    if extension is None:
+        so = os.path.join(folder, name + importlib.machinery.EXTENSION_SUFFIXES[0])
+        spec = importlib.util.spec_from_file_location(name, so)
+        if spec is None or not os.path.exists(so):
+            raise IkgenError(f"{folder}: the compiled twin is incomplete (no {os.path.basename(so)}); "
+                             f"delete the folder and run: ikgen compile {path}")
+        extension = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(extension)
+        sys.modules[name] = extension
+    if meta.get("twin_format") != TWIN_FORMAT or meta.get("body_sha256") != header["body"]:
+        raise IkgenError(f"{folder}: does not belong to {path} (a damaged cache entry); delete the folder and "
+                         f"run: ikgen compile {path}")
+    return CompiledModule(path, folder, meta, extension)
+
+
+def timed_compile(path, stage=None):
+    """(folder, seconds, compiled_now) for ``ikgen compile``."""
+    path = os.fspath(path)
+    folder = twin_dir(path)
+    existed = os.path.exists(os.path.join(folder, META))
+    t0 = time.perf_counter()
+    folder = compile_twin(path, stage=stage)
+    return folder, time.perf_counter() - t0, not existed

@@ -1,0 +1,9 @@
+"""Status codes and method numbers shared by the jitted loop and the Python facade.
+
+Plain Python (no numba): the facade of a compiled robot (``ikgen.load(..., compiled=True)``)
+reads these without importing numba.
+"""
+CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE, TIMEOUT, INVALID = 0, 1, 2, 3, 4, 5, 6, 7
+STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite", "timeout",
+                "invalid_input")
+NEWTON, DLS = 0, 1

@@ -93,8 +93,8 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
         info[:] = 0.0
         info[0] = _loop.INVALID
         return
-    F = ws[_F_AT:_J_AT].reshape($value_shape)
-    J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
+    F = $value_view
+    J = _loop.view2d(ws, _J_AT, $task_dim, $dof)
     _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS,
                 START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
                 target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out, info, hist)
@@ -112,8 +112,8 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
     for c in numba.prange(blocks):
         ws = np.empty(WORKSPACE_SIZE)
         ip = iparams.copy()
-        F = ws[_F_AT:_J_AT].reshape($value_shape)
-        J = ws[_J_AT:_SCRATCH_AT].reshape(($task_dim, $dof))
+        F = $value_view
+        J = _loop.view2d(ws, _J_AT, $task_dim, $dof)
         scratch = ws[_SCRATCH_AT:]
         for i in range(c * count // blocks, (c + 1) * count // blocks):
             if not $target_ok(targets[i]):
@@ -194,7 +194,7 @@ def render_module(spec, model, source_label: str) -> str:
         ops=repr({k.name: k.ops for k in kernels}),
         kernels="\n\n".join(_kernel_source(k) for k in kernels),
         target_doc="(4, 4) T_base_tool" if spec.task == "pose" else f"({spec.task_dim},)",
-        value_shape="(4, 4)" if spec.task == "pose" else f"({spec.task_dim},)",
+        value_view="_loop.view2d(ws, _F_AT, 4, 4)" if spec.task == "pose" else "ws[_F_AT:_J_AT]",
         value_size=value_size,
         ws_size=8 + value_size + spec.task_dim * spec.dof + scratch_size(spec.dof, spec.task_dim),
         target_shape_check=("target.shape[0] == 4 and target.shape[1] == 4" if spec.task == "pose"

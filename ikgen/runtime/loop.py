@@ -27,7 +27,9 @@ import numba
 import numpy as np
 from llvmlite import ir
 from numba.core import cgutils, types
+from numba.core.imputils import impl_ret_borrowed
 from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
 
 from ikgen.runtime.codes import (  # noqa: F401  (re-exported: loop.CONVERGED etc.)
     CONVERGED,
@@ -74,6 +76,29 @@ def _monotonic_ns(typingctx):
         nsec = builder.load(cgutils.gep_inbounds(builder, ts, 0, 1))
         return builder.add(builder.mul(sec, ir.Constant(i64, 1_000_000_000)), nsec)
     return types.int64(), codegen
+
+
+@intrinsic
+def view2d(typingctx, arr, start, rows, cols):
+    """The (rows, cols) C-contiguous view of arr[start:start + rows * cols] for a 1-D C-contiguous
+    arr, sharing its memory. ``arr[a:b].reshape((r, c))`` calls numba's reshape helper in C (~35 ns
+    a view, 0.17 us of a UR5 solve's set-up for its 5 views); this is pointer arithmetic. No bounds
+    check: callers size their buffers first (the entry points check ws, scratch_size sizes scratch)."""
+    if not (isinstance(arr, types.Array) and arr.ndim == 1 and arr.layout == "C"):
+        return None
+    view = types.Array(arr.dtype, 2, "C")
+
+    def codegen(context, builder, signature, args):
+        source = make_array(signature.args[0])(context, builder, args[0])
+        out = make_array(view)(context, builder)
+        first, nrows, ncols = (context.cast(builder, v, t, types.intp) for v, t in zip(args[1:], signature.args[1:]))
+        itemsize = context.get_constant(types.intp, context.get_abi_sizeof(context.get_data_type(view.dtype)))
+        populate_array(out, data=builder.gep(source.data, [first]), shape=cgutils.pack_array(builder, [nrows, ncols]),
+                       strides=cgutils.pack_array(builder, [builder.mul(ncols, itemsize), itemsize]),
+                       itemsize=itemsize, meminfo=source.meminfo, parent=source.parent)
+        return impl_ret_borrowed(context, builder, view, out._getvalue())
+
+    return view(arr, start, rows, cols), codegen
 
 
 @numba.njit(inline="always")
@@ -307,13 +332,13 @@ def solve(fkj, residual, rank, n, m, lower, upper, continuous, hold, table_q, ta
     o = 6 * n
     e = scratch[o:o + m]
     o += m
-    A = scratch[o:o + n * n].reshape((n, n))
+    A = view2d(scratch, o, n, n)
     o += n * n
-    M = scratch[o:o + k * k].reshape((k, k))
+    M = view2d(scratch, o, k, k)
     o += k * k
     b = scratch[o:o + 2 * k]
     o += 2 * k
-    work = scratch[o:o + 9].reshape((3, 3))
+    work = view2d(scratch, o, 3, 3)
     o += 9
     recent = scratch[o:o + _STALL_WINDOW]
     o += _STALL_WINDOW

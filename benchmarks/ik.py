@@ -17,7 +17,8 @@ ikgen's tight one (1e-9 / 1e-9), and the answer within the joint limits. Each si
 timed with time.perf_counter after warm-up, failures included. Timings are never asserted.
 
 Solvers: ikgen (robot.ik facade; the raw generated entry point module.solve_into with
-preallocated arrays; robot.ik_batch throughput), each peer that imports (roboticstoolbox ik_LM
+preallocated arrays; on the peers' robots the facade over the compiled twin of `ikgen compile`,
+unless --no-compiled; robot.ik_batch throughput), each peer that imports (roboticstoolbox ik_LM
 tight and single-start, pytracik, ikpy, a pinocchio damped-least-squares loop), and two
 naive baselines written here: sympy.lambdify FK + Jacobian with a numpy LM loop, and a central
 finite-difference Jacobian of the generated FK with the same numpy loop.
@@ -134,6 +135,19 @@ class IkgenFacade:
 
     def post(self, res):
         return res.q, res.iterations
+
+
+class IkgenTwin(IkgenFacade):
+    label = "ikgen `robot.ik` on the compiled twin (`ikgen compile`)"
+
+    def __init__(self, robot, ctx):
+        from ikgen.compiled import load_twin
+
+        try:  # compiles the twin into the cache first when it is missing (untimed)
+            twin = load_twin(robot.module.__file__)
+        except ikgen.IkgenError as exc:
+            raise Unavailable(str(exc)) from None
+        super().__init__(twin.robot, ctx)
 
 
 class IkgenRaw:
@@ -622,6 +636,7 @@ def main(argv=None):
     ap.add_argument("--robots", nargs="*", default=None, help="robot names (default: every robots/*.yaml)")
     ap.add_argument("--skip-peers", action="store_true")
     ap.add_argument("--skip-baselines", action="store_true")
+    ap.add_argument("--no-compiled", action="store_true", help="skip the compiled twins (no C compiler)")
     ap.add_argument("--baseline-n", type=int, default=100,
                     help="problems for the naive baselines on the robots other than the UR5, Panda and "
                          "planar 2R (default 100: they are slow); on those three they get --n")
@@ -650,6 +665,8 @@ def main(argv=None):
             urdf, base, tip = PEER_ROBOTS[name]
             ctx.update(urdf=str(ROOT / urdf) if urdf else planar_urdf, base=base, tip=tip)
             solvers += [RtbLM, RtbLMSingle, TracIK, TracIK1ms, Ikpy, PinocchioDLS, PinocchioDLSClamp]
+        if name in PEER_ROBOTS and not args.no_compiled:
+            solvers.insert(2, IkgenTwin)
         if not args.skip_baselines:
             solvers += [SympyBaseline, FiniteDiffBaseline]
         rows, data = [], {"dof": robot.dof, "task": robot.task, "n": n, "solvers": {}}

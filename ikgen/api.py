@@ -162,8 +162,9 @@ def _module_name(path):
     return "ikgen_generated_" + hashlib.sha256(path.encode()).hexdigest()[:12] + "_" + stem
 
 
-def import_generated(path):
-    """Import a generated module file, checking it was not edited by hand. -> module"""
+def read_generated(path):
+    """(text, header) of a generated module file; StaleGeneratedError when it has no ikgen header
+    or its body does not match the header (edited by hand)."""
     from ikgen.codegen.header import body_matches, parse_header
 
     path = os.fspath(path)
@@ -177,6 +178,13 @@ def import_generated(path):
         raise StaleGeneratedError(f"{path}: has no ikgen header; it is not a generated module")
     if not body_matches(text, header):
         raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); regenerate it with ikgen build")
+    return text, header
+
+
+def import_generated(path):
+    """Import a generated module file, checking it was not edited by hand. -> module"""
+    path = os.fspath(path)
+    _, header = read_generated(path)
     name = _module_name(path)
     module = sys.modules.get(name)
     if module is not None and os.path.abspath(getattr(module, "__file__", "") or "") == os.path.abspath(path) \
@@ -229,14 +237,11 @@ def _cached_module(path, base=None, tip=None):
     key = hashlib.sha256(f"{spec.sha256()}|{generator_sha256()}|{RUNTIME_SHA256}".encode()).hexdigest()[:16]
     target = os.path.join(cache_dir(), f"{spec.name}_{key}.py")
     if os.path.exists(target):
-        from ikgen.codegen.header import body_matches, parse_header
-
-        with open(target, encoding="utf-8") as fh:
-            text = fh.read()
-        header = parse_header(text)
-        if header is not None and body_matches(text, header):
+        try:
+            read_generated(target)
             return target
-        # a damaged cache entry: regenerate it below
+        except StaleGeneratedError:
+            pass  # a damaged cache entry: regenerate it below
     from ikgen.codegen.render import render_module
     from ikgen.symbolic.model import build_model
 

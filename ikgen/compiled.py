@@ -34,7 +34,7 @@ import warnings
 
 import numpy as np
 
-from ikgen.errors import IkgenError, StaleGeneratedError
+from ikgen.errors import IkgenError
 
 TWIN_FORMAT = 1
 META = "meta.json"
@@ -49,19 +49,9 @@ _TUPLES = ("JOINT_NAMES", "JOINT_TYPES", "TASK_NAMES", "POINT_NAMES", "POINTS_SH
 
 def _read_header(path):
     """(text, header) of a generated module; StaleGeneratedError when it is not one or was edited."""
-    from ikgen.codegen.header import body_matches, parse_header
+    from ikgen.api import read_generated
 
-    try:
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
-    except OSError as exc:
-        raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
-    header = parse_header(text)
-    if header is None:
-        raise StaleGeneratedError(f"{path}: has no ikgen header; it is not a generated module")
-    if not body_matches(text, header):
-        raise StaleGeneratedError(f"{path}: was edited by hand (body-sha256 mismatch); regenerate it with ikgen build")
-    return text, header
+    return read_generated(path)
 
 
 def _stem(path):

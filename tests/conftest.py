@@ -12,6 +12,15 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ROBOTS = os.path.join(ROOT, "robots")
 GENERATED = os.path.join(ROOT, "generated")
 
+# A 2-link arm with link L1 to fill in (%s): the robot that cache tests rebuild with another length.
+ARM_YAML = """name: arm
+joints: [a, b]
+parameters: {L1: %s, L2: 1.0}
+fk:
+  x: L1*cos(a) + L2*cos(a + b)
+  y: L1*sin(a) + L2*sin(a + b)
+"""
+
 
 def run_cli(*args, cwd=ROOT, env=None, timeout=600):
     """Run `python -m ikgen ARGS` in a fresh process -> CompletedProcess (text)."""

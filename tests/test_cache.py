@@ -6,15 +6,8 @@ import os
 import subprocess
 import sys
 
-from conftest import ROOT
+from conftest import ARM_YAML, ROOT
 
-ROBOT = """name: arm
-joints: [a, b]
-parameters: {L1: %s, L2: 1.0}
-fk:
-  x: L1*cos(a) + L2*cos(a + b)
-  y: L1*sin(a) + L2*sin(a + b)
-"""
 
 PROBE = """
 import json, sys
@@ -40,13 +33,13 @@ def test_rebuilt_robot_is_picked_up_by_a_new_process(tmp_path):
     (tmp_path / "robots").mkdir()
     robot = tmp_path / "robots" / "arm.yaml"
     build = [sys.executable, "-m", "ikgen", "build", "robots/arm.yaml", "--quiet"]
-    robot.write_text(ROBOT % "2.0")
+    robot.write_text(ARM_YAML % "2.0")
     subprocess.run(build, cwd=tmp_path, env=env, check=True)
     first = _probe(tmp_path, env)
     assert first["fk0"] == [3.0, 0.0] and first["converged"]
     second = _probe(tmp_path, env)
     assert second["hits"] >= 1  # the second process ran from numba's cache
-    robot.write_text(ROBOT % "1.5")
+    robot.write_text(ARM_YAML % "1.5")
     subprocess.run(build, cwd=tmp_path, env=env, check=True)
     third = _probe(tmp_path, env)
     assert third["fk0"] == [2.5, 0.0] and third["converged"]

@@ -9,19 +9,12 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import GENERATED, ROOT, run_cli
+from conftest import ARM_YAML, GENERATED, ROOT, run_cli
 
 import ikgen
 from ikgen import compiled
 from ikgen.errors import SolverInputError, StaleGeneratedError
 
-ARM = """name: arm
-joints: [a, b]
-parameters: {L1: %s, L2: 1.0}
-fk:
-  x: L1*cos(a) + L2*cos(a + b)
-  y: L1*sin(a) + L2*sin(a + b)
-"""
 
 # A new process: load the twin, solve, and report what it imported.
 PROBE = """
@@ -173,7 +166,7 @@ def test_rebuilt_robot_gets_a_new_twin_in_a_new_process(cache, tmp_path):
     robot = tmp_path / "robots" / "arm.yaml"
     module = tmp_path / "generated" / "arm.py"
     env = {"PYTHONPATH": ROOT}
-    robot.write_text(ARM % "2.0")
+    robot.write_text(ARM_YAML % "2.0")
     assert run_cli("build", "robots/arm.yaml", "--quiet", cwd=tmp_path).returncode == 0
     first_dir = compiled.twin_dir(module)
     done = run_cli("compile", str(module), cwd=tmp_path)
@@ -181,7 +174,7 @@ def test_rebuilt_robot_gets_a_new_twin_in_a_new_process(cache, tmp_path):
     assert "up to date" in run_cli("compile", str(module), cwd=tmp_path).stdout
     first = _probe(module, [2.0, 1.0], env)
     assert first["fk0"] == [3.0, 0.0] and first["converged"] and not first["numba"]
-    robot.write_text(ARM % "1.5")
+    robot.write_text(ARM_YAML % "1.5")
     assert run_cli("build", "robots/arm.yaml", "--quiet", cwd=tmp_path).returncode == 0
     assert compiled.twin_dir(module) != first_dir
     second = _probe(module, [2.0, 1.0], env)  # compiles the new twin on first use

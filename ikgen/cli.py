@@ -193,6 +193,17 @@ def _cmd_build(args):
     return 0
 
 
+def _load_compiled(args):
+    """The robot on its compiled twin, with a progress line while a missing twin compiles (20-50 s)."""
+    from ikgen.api import _cached_module
+    from ikgen.compiled import load_twin
+    from ikgen.progress import Progress
+
+    path = args.file if args.file.endswith(".py") else _cached_module(args.file, args.base, args.tip)
+    with Progress("compile") as progress:
+        return load_twin(path, stage=lambda name: progress(0, 1, f"{args.file}: {name}")).robot
+
+
 def _cmd_compile(args):
     from ikgen.api import _cached_module
     from ikgen.compiled import timed_compile
@@ -226,7 +237,7 @@ def _cmd_solve(args):
                 plot.check_path(path)
         if args.animate:
             plot.check_path(args.animate, gif=True)
-    robot = ikgen.load(args.file, base=args.base, tip=args.tip, compiled=args.compiled)
+    robot = _load_compiled(args) if args.compiled else ikgen.load(args.file, base=args.base, tip=args.tip)
     try:
         target = _target_from_args(robot, args)
         if args.all:

@@ -172,6 +172,9 @@ def test_rebuilt_robot_gets_a_new_twin_in_a_new_process(cache, tmp_path):
     done = run_cli("compile", str(module), cwd=tmp_path)
     assert done.returncode == 0 and "compiled in" in done.stdout, done.stderr
     assert "up to date" in run_cli("compile", str(module), cwd=tmp_path).stdout
+    solved = run_cli("solve", str(module), "--target", "2", "1", "--guess", "0.3", "0.4", "--compiled", "--json",
+                     cwd=tmp_path)
+    assert solved.returncode == 0 and json.loads(solved.stdout)["converged"], solved.stderr
     first = _probe(module, [2.0, 1.0], env)
     assert first["fk0"] == [3.0, 0.0] and first["converged"] and not first["numba"]
     robot.write_text(ARM_YAML % "1.5")

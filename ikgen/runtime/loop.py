@@ -28,7 +28,7 @@ import numpy as np
 from llvmlite import ir
 from numba.core import cgutils, types
 from numba.core.imputils import impl_ret_borrowed
-from numba.extending import intrinsic
+from numba.extending import intrinsic, overload
 from numba.np.arrayobj import make_array, populate_array
 
 from ikgen.runtime.codes import (  # noqa: F401  (re-exported: loop.CONVERGED etc.)
@@ -78,12 +78,18 @@ def _monotonic_ns(typingctx):
     return types.int64(), codegen
 
 
-@intrinsic
-def view2d(typingctx, arr, start, rows, cols):
+def view2d(arr, start, rows, cols):
     """The (rows, cols) C-contiguous view of arr[start:start + rows * cols] for a 1-D C-contiguous
-    arr, sharing its memory. ``arr[a:b].reshape((r, c))`` calls numba's reshape helper in C (~35 ns
-    a view, 0.17 us of a UR5 solve's set-up for its 5 views); this is pointer arithmetic. No bounds
-    check: callers size their buffers first (the entry points check ws, scratch_size sizes scratch)."""
+    arr, sharing its memory. In Python (NUMBA_DISABLE_JIT=1) this is the slice and reshape; in
+    compiled code it is pointer arithmetic (_view2d_ptr), because numba's reshape calls a helper in
+    C (~35 ns a view, 0.17 us of a UR5 solve's set-up for its 5 views). No bounds check: callers
+    size their buffers first (the entry points check ws, scratch_size sizes scratch)."""
+    return arr[start:start + rows * cols].reshape((rows, cols))
+
+
+@intrinsic
+def _view2d_ptr(typingctx, arr, start, rows, cols):
+    """view2d for compiled code (see view2d)."""
     if not (isinstance(arr, types.Array) and arr.ndim == 1 and arr.layout == "C"):
         return None
     view = types.Array(arr.dtype, 2, "C")
@@ -99,6 +105,13 @@ def view2d(typingctx, arr, start, rows, cols):
         return impl_ret_borrowed(context, builder, view, out._getvalue())
 
     return view(arr, start, rows, cols), codegen
+
+
+@overload(view2d, inline="always")
+def _view2d_compiled(arr, start, rows, cols):
+    if isinstance(arr, types.Array) and arr.ndim == 1 and arr.layout == "C":
+        return lambda arr, start, rows, cols: _view2d_ptr(arr, start, rows, cols)
+    return None
 
 
 @numba.njit(inline="always")

@@ -221,14 +221,15 @@ def load(path, base=None, tip=None, compiled=False):
             raise IkgenError(f"compiled: expected True or False, found {compiled!r}")
         from ikgen.compiled import load_twin
 
-        return load_twin(path if path.endswith(".py") else _cached_module(path, base, tip)).robot
+        return load_twin(path if path.endswith(".py") else cached_module(path, base, tip)).robot
     if path.endswith(".py"):
         return import_generated(path).robot
-    return import_generated(_cached_module(path, base, tip)).robot
+    return import_generated(cached_module(path, base, tip)).robot
 
 
-def _cached_module(path, base=None, tip=None):
-    """The path of the generated module of a robot file in the cache, generated if needed."""
+def cached_module(path, base=None, tip=None):
+    """The path of a robot file's generated module in the content-addressed cache (what
+    ``load`` imports), generating it first when it is missing or damaged."""
     from ikgen.codegen.header import generator_sha256
     from ikgen.codegen.write import write_if_changed
     from ikgen.runtime import RUNTIME_SHA256

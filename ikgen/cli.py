@@ -195,21 +195,21 @@ def _cmd_build(args):
 
 def _load_compiled(args):
     """The robot on its compiled twin, with a progress line while a missing twin compiles (20-50 s)."""
-    from ikgen.api import _cached_module
+    from ikgen.api import cached_module
     from ikgen.compiled import load_twin
     from ikgen.progress import Progress
 
-    path = args.file if args.file.endswith(".py") else _cached_module(args.file, args.base, args.tip)
+    path = args.file if args.file.endswith(".py") else cached_module(args.file, args.base, args.tip)
     with Progress("compile") as progress:
         return load_twin(path, stage=lambda name: progress(0, 1, f"{args.file}: {name}")).robot
 
 
 def _cmd_compile(args):
-    from ikgen.api import _cached_module
+    from ikgen.api import cached_module
     from ikgen.compiled import timed_compile
     from ikgen.progress import Progress
 
-    paths = [f if f.endswith(".py") else _cached_module(f, args.base, args.tip) for f in args.files]
+    paths = [f if f.endswith(".py") else cached_module(f, args.base, args.tip) for f in args.files]
     for i, (source, path) in enumerate(zip(args.files, paths)):
         with Progress("compile", enabled=not args.quiet) as progress:
             def stage(name, i=i, source=source):
@@ -335,8 +335,8 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
-        commands = {"build": _cmd_build, "compile": _cmd_compile, "solve": _cmd_solve, "check": _cmd_check, "plot": _cmd_plot,
-                    "workspace": _cmd_workspace}
+        commands = {"build": _cmd_build, "compile": _cmd_compile, "solve": _cmd_solve, "check": _cmd_check,
+                    "plot": _cmd_plot, "workspace": _cmd_workspace}
         return commands[args.command](args)
     except IkgenError as exc:
         print(f"ikgen: error: {exc}", file=sys.stderr)

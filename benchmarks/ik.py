@@ -653,6 +653,13 @@ def main(argv=None):
     with open(planar_urdf, "w", encoding="utf-8") as fh:
         fh.write(PLANAR2R_URDF)
     results = {}
+    if not args.no_compiled:  # compile the twins first: a 30 s compile right before a timed row slows it
+        for name, path in robot_files(args.robots):  # (this shared machine runs slower for a minute after load)
+            if name in PEER_ROBOTS:
+                try:
+                    ikgen.load(path, compiled=True)
+                except ikgen.IkgenError as exc:
+                    notes.append(f"compiled twin of {name}: {exc}")
     for name, path in robot_files(args.robots):
         t_robot = time.perf_counter()
         robot = ikgen.load(path)

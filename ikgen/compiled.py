@@ -27,6 +27,7 @@ import importlib.util
 import json
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -260,9 +261,25 @@ def _checked(function, name, shapes, int_args=()):
     return call
 
 
+def _compile_in_subprocess(path, stage):
+    """``ikgen compile path`` in a child process: the compile imports numba, LLVM and setuptools and
+    grows the process by ~150-200 MB, which a program asking for a twin (to start without numba)
+    should not carry for the rest of its life; the child exits and takes all that with it."""
+    stage("compiling the twin in a child process (numba JIT, numba.pycc, gcc)")
+    package_root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env = dict(os.environ)
+    env["PYTHONPATH"] = package_root + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
+    proc = subprocess.run([sys.executable, "-m", "ikgen", "compile", os.path.abspath(path), "--quiet"],
+                          capture_output=True, text=True, env=env, check=False)
+    if proc.returncode != 0:
+        lines = (proc.stderr.strip() or proc.stdout.strip() or f"exit code {proc.returncode}").splitlines()
+        raise IkgenError(lines[-1].removeprefix("ikgen: error: "))
+
+
 def load_twin(path, compile_missing=True, stage=None):
-    """The :class:`CompiledModule` of the generated module at ``path``, compiling it first when
-    it is not in the cache (``compile_missing``; else IkgenError)."""
+    """The :class:`CompiledModule` of the generated module at ``path``, compiling it first (in a
+    child process) when it is not in the cache (``compile_missing``; else IkgenError)."""
+    stage = stage or (lambda name: None)
     path = os.fspath(path)
     _, header = _read_header(path)
     folder = twin_dir(path, header)
@@ -270,7 +287,9 @@ def load_twin(path, compile_missing=True, stage=None):
     if not os.path.exists(meta_path):
         if not compile_missing:
             raise IkgenError(f"{path}: no compiled twin in {os.path.dirname(folder)}; run: ikgen compile {path}")
-        compile_twin(path, stage=stage)
+        _compile_in_subprocess(path, stage)
+        if not os.path.exists(meta_path):
+            raise IkgenError(f"{path}: ikgen compile ran but left no twin in {folder}")
     with open(meta_path, encoding="utf-8") as fh:
         meta = json.load(fh)
     name = _extension_name(folder)

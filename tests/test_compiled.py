@@ -188,7 +188,7 @@ def test_rebuilt_robot_gets_a_new_twin_in_a_new_process(cache, tmp_path):
     assert len([p for p in (cache / "compiled").iterdir() if p.name.startswith("arm_")]) == 2
 
 
-def test_edited_module_and_missing_compiler_are_one_line_errors(cache, tmp_path):
+def test_edited_module_and_missing_compiler_are_one_line_errors(cache, tmp_path, monkeypatch):
     with open(os.path.join(GENERATED, "planar2r.py"), encoding="utf-8") as fh:
         text = fh.read()
     edited = tmp_path / "planar2r.py"
@@ -203,6 +203,10 @@ def test_edited_module_and_missing_compiler_are_one_line_errors(cache, tmp_path)
     out = run_cli("compile", str(clean), env={"CC": "/bin/false"})
     assert out.returncode == 2 and out.stderr.count("\n") == 1 and "C compiler" in out.stderr, out.stderr
     assert not os.path.exists(compiled.twin_dir(str(clean)))  # nothing half-written
+    monkeypatch.setenv("CC", "/bin/false")  # the API compiles in a child process: its error comes back as one line
+    with pytest.raises(ikgen.IkgenError, match="C compiler") as caught:
+        ikgen.load(str(clean), compiled=True)
+    assert "\n" not in str(caught.value)
     assert not [p for p in (cache / "compiled").iterdir() if p.name.startswith(".building")]
     with pytest.raises(ikgen.IkgenError, match="compiled"):
         ikgen.load(str(clean), compiled="yes")

@@ -48,24 +48,17 @@ _ARRAYS = {"Q_LOWER": "float64", "Q_UPPER": "float64", "CONTINUOUS": "bool"}
 _TUPLES = ("JOINT_NAMES", "JOINT_TYPES", "TASK_NAMES", "POINT_NAMES", "POINTS_SHAPE")
 
 
-def _read_header(path):
-    """(text, header) of a generated module; StaleGeneratedError when it is not one or was edited."""
-    from ikgen.api import read_generated
-
-    return read_generated(path)
-
-
 def _stem(path):
     return os.path.splitext(os.path.basename(path))[0]
 
 
 def twin_dir(path, header=None):
     """The cache folder of the compiled twin of the generated module at ``path`` (may not exist)."""
-    from ikgen.api import cache_dir
+    from ikgen.api import cache_dir, read_generated
     from ikgen.runtime import RUNTIME_SHA256
 
     if header is None:
-        header = _read_header(path)[1]
+        header = read_generated(path)[1]
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
     key = hashlib.sha256(f"{TWIN_FORMAT}|{header['body']}|{header['runtime']}|{RUNTIME_SHA256}|{suffix}"
                          .encode()).hexdigest()[:16]
@@ -136,18 +129,18 @@ def _meta(module, path, header):
     return meta
 
 
-def compile_twin(path, stage=None) -> str:
-    """Compile the twin of the generated module at ``path`` into the cache (when it is not there
-    already) -> its folder. Imports the module (numba JIT) and runs numba.pycc and the C compiler;
-    the folder appears complete or not at all."""
-    from ikgen.api import import_generated
+def compile_twin(path, stage=None):
+    """Compile the twin of the generated module at ``path`` into the cache when it is not there
+    already -> (its folder, whether it was compiled now). Imports the module (numba JIT) and runs
+    numba.pycc and the C compiler; the folder appears complete or not at all."""
+    from ikgen.api import import_generated, read_generated
 
     stage = stage or (lambda name: None)
     path = os.fspath(path)
-    _, header = _read_header(path)
+    _, header = read_generated(path)
     folder = twin_dir(path, header)
     if os.path.exists(os.path.join(folder, META)):
-        return folder
+        return folder, False
     stage("importing the generated module (numba JIT)")
     module = import_generated(path)
     stage("compiling the extension (numba.pycc)")
@@ -187,7 +180,7 @@ def compile_twin(path, stage=None) -> str:
                 raise
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    return folder
+    return folder, True
 
 
 class CompiledModule:
@@ -200,7 +193,6 @@ class CompiledModule:
         self.__file__ = os.path.abspath(path)  # the generated module this is the twin of
         self.__name__ = extension.__name__
         self._folder = folder
-        self._extension = extension
         self._jit = None
         for name in _CONSTANTS:
             value = meta[name]
@@ -279,9 +271,11 @@ def _compile_in_subprocess(path, stage):
 def load_twin(path, compile_missing=True, stage=None):
     """The :class:`CompiledModule` of the generated module at ``path``, compiling it first (in a
     child process) when it is not in the cache (``compile_missing``; else IkgenError)."""
+    from ikgen.api import read_generated
+
     stage = stage or (lambda name: None)
     path = os.fspath(path)
-    _, header = _read_header(path)
+    _, header = read_generated(path)
     folder = twin_dir(path, header)
     meta_path = os.path.join(folder, META)
     if not os.path.exists(meta_path):
@@ -292,6 +286,9 @@ def load_twin(path, compile_missing=True, stage=None):
             raise IkgenError(f"{path}: ikgen compile ran but left no twin in {folder}")
     with open(meta_path, encoding="utf-8") as fh:
         meta = json.load(fh)
+    if meta.get("twin_format") != TWIN_FORMAT or meta.get("body_sha256") != header["body"]:
+        raise IkgenError(f"{folder}: does not belong to {path} (a damaged cache entry); delete the folder and "
+                         f"run: ikgen compile {path}")  # checked before any of its code is loaded
     name = _extension_name(folder)
     extension = sys.modules.get(name)
     if extension is None:
@@ -303,17 +300,11 @@ def load_twin(path, compile_missing=True, stage=None):
         extension = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(extension)
         sys.modules[name] = extension
-    if meta.get("twin_format") != TWIN_FORMAT or meta.get("body_sha256") != header["body"]:
-        raise IkgenError(f"{folder}: does not belong to {path} (a damaged cache entry); delete the folder and "
-                         f"run: ikgen compile {path}")
     return CompiledModule(path, folder, meta, extension)
 
 
 def timed_compile(path, stage=None):
     """(folder, seconds, compiled_now) for ``ikgen compile``."""
-    path = os.fspath(path)
-    folder = twin_dir(path)
-    existed = os.path.exists(os.path.join(folder, META))
     t0 = time.perf_counter()
-    folder = compile_twin(path, stage=stage)
-    return folder, time.perf_counter() - t0, not existed
+    folder, compiled_now = compile_twin(path, stage=stage)
+    return folder, time.perf_counter() - t0, compiled_now

@@ -163,7 +163,7 @@ class Robot:
 
     # -- inverse kinematics ------------------------------------------------------------------------
     def _target(self, target, weights):
-        arr = _as_float_array(target, "target", self._all_finite)
+        arr = np.ascontiguousarray(_as_float_array(target, "target", self._all_finite))
         m = self.task_dim
         w = np.ones(m)
         if self.task == "pose":
@@ -175,12 +175,12 @@ class Robot:
             elif arr.shape != (4, 4):
                 raise SolverInputError(f"target: expected a 4x4 pose T_base_tool or a position (3,), "
                                        f"found shape {arr.shape}")
-            elif not self._poses_ok(np.ascontiguousarray(arr).reshape(1, 4, 4)):
+            elif not self._poses_ok(arr.reshape(1, 4, 4)):
                 raise SolverInputError("target: the rotation part is not orthonormal with det +1 "
                                        "(or the last row is not [0, 0, 0, 1])")
         elif arr.shape != (m,):
             raise SolverInputError(f"target: expected {m} values {self.task_names}, found shape {arr.shape}")
-        return np.ascontiguousarray(arr), self._weights(weights, w)
+        return arr, self._weights(weights, w)
 
     def _weights(self, weights, w):
         if weights is None:
@@ -316,7 +316,7 @@ class Robot:
     # -- many problems -----------------------------------------------------------------------------
     def _targets(self, targets, weights):
         """(N, ...) validated targets and the (m,) weights shared by all of them."""
-        arr = _as_float_array(targets, "targets", self._all_finite)
+        arr = np.ascontiguousarray(_as_float_array(targets, "targets", self._all_finite))
         m = self.task_dim
         w = np.ones(m)
         if self.task == "pose":
@@ -327,12 +327,12 @@ class Robot:
                 w[3:] = 0.0
             elif arr.ndim != 3 or arr.shape[1:] != (4, 4):
                 raise SolverInputError(f"targets: expected (N, 4, 4) poses or (N, 3) positions, found shape {arr.shape}")
-            elif not self._poses_ok(np.ascontiguousarray(arr)):
+            elif not self._poses_ok(arr):
                 raise SolverInputError("targets: a rotation part is not orthonormal with det +1 "
                                        "(or a last row is not [0, 0, 0, 1])")
         elif arr.ndim != 2 or arr.shape[1] != m:
             raise SolverInputError(f"targets: expected (N, {m}) values {self.task_names}, found shape {arr.shape}")
-        return np.ascontiguousarray(arr), self._weights(weights, w)
+        return arr, self._weights(weights, w)
 
     def _guesses(self, q0, count):
         if q0 is None:

@@ -14,6 +14,7 @@ from ikgen.codegen.kernels import plan_kernels
 from ikgen.codegen.starts import start_table
 from ikgen.runtime import RUNTIME_SHA256
 from ikgen.runtime.layout import scratch_size
+from ikgen.symbolic.model import turn_periodic
 
 _MODULE = string.Template('''"""$docstring"""
 import math
@@ -40,6 +41,9 @@ JOINT_TYPES = $joint_types
 Q_LOWER = np.array($lower)
 Q_UPPER = np.array($upper)
 CONTINUOUS = np.array($continuous)
+# joints whose FK repeats every turn and whose limits span one: past a limit, the loop moves them a
+# turn back inside instead of clamping (loop._project)
+WRAPS = np.array($wraps)
 # some joint turns less than a full circle: the loop holds joints at their limits (loop._damped_solve)
 HOLD_AT_LIMITS = $hold
 TASK = $task
@@ -95,7 +99,7 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
         return
     F = $value_view
     J = _loop.view2d(ws, _J_AT, $task_dim, $dof)
-    _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, HOLD_AT_LIMITS,
+    _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, WRAPS, HOLD_AT_LIMITS,
                 START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
                 target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out, info, hist)
 
@@ -122,7 +126,7 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
                 continue
             ip[3] = iparams[3] + i
             _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
-                        HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
+                        WRAPS, HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
                         targets[i], q0s[i], params, ip, F, J, scratch, q_out[i], info_out[i], hist)
 
 
@@ -150,6 +154,9 @@ def _table(rows, width) -> str:
     if not rows:
         return f"np.zeros((0, {width}))"
     return "np.array([\n" + ",\n".join("    " + _floats(row) for row in rows) + ",\n])"
+
+
+_TURN = 2 * math.pi - 1e-9  # limits at least this far apart let a joint turn a full circle
 
 
 def render_module(spec, model, source_label: str) -> str:
@@ -185,7 +192,9 @@ def render_module(spec, model, source_label: str) -> str:
         lower=_floats(j.lower for j in joints),
         upper=_floats(j.upper for j in joints),
         continuous=repr([bool(j.continuous) for j in joints]),
-        hold=repr(any(not j.continuous and j.upper - j.lower < 2 * math.pi - 1e-9 for j in joints)),
+        wraps=repr([bool(periodic and not j.continuous and j.upper - j.lower >= _TURN)
+                    for j, periodic in zip(joints, turn_periodic(model))]),
+        hold=repr(any(not j.continuous and j.upper - j.lower < _TURN for j in joints)),
         task=repr(spec.task),
         task_names=repr(tuple(spec.task_names)),
         task_dim=spec.task_dim,

@@ -7,3 +7,6 @@ CONVERGED, MAX_ITER, SINGULAR, STALLED, OUT_OF_LIMITS, NONFINITE, TIMEOUT, INVAL
 STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits", "nonfinite", "timeout",
                 "invalid_input")
 NEWTON, DLS = 0, 1
+# iparams[6], the global aids of a DLS solve (bits): start from the start table; move a joint that
+# turns a full circle a turn back inside when an iterate passes one of its limits (loop._project)
+AID_START_TABLE, AID_WRAP_TURNS = 1, 2

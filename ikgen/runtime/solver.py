@@ -250,7 +250,8 @@ class Robot:
         # the loop's packed options, then the task weights (unit here; _with_weights sets others)
         params = np.concatenate([[tol, damping, step_max, timeout or 0.0], np.ones(self.task_dim)])
         iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter,
-                            int(start_table)], dtype=np.int64)
+                            _codes.AID_WRAP_TURNS | (_codes.AID_START_TABLE if start_table else 0)],
+                           dtype=np.int64)
         return params, iparams
 
     def ik(self, target, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
@@ -273,7 +274,10 @@ class Robot:
         is the iterations one start may take before a restart.
         start_table (dls): start from the nearest entry of the module's table of precomputed
         configurations (START_Q, 128 rows) when its pose is nearer the target than q0's, and
-        restart from the next nearest before random draws; False: the first start is always q0."""
+        restart from the next nearest before random draws; False: the first start is always q0.
+        Either way an iterate that passes a limit of a joint whose limits span a full turn (and
+        whose FK repeats every turn, module.WRAPS) moves a turn back inside rather than stopping
+        at the limit: the same pose, within the limits."""
         key = (method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter, timeout, history,
                start_table)
         try:  # the memo inline: this line runs at control-loop rates
@@ -415,7 +419,7 @@ class Robot:
         iparams = iparams.copy()
         warm = iparams.copy()
         warm[2] = 0  # first try: from the previous answer only (not from the start table)
-        warm[6] = 0
+        warm[6] = 0  # no start table, and clamped at the limits: a turn back would be a jump
         hist = self._no_history
         ws = self._ws
         jumps = []

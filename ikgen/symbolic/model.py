@@ -28,6 +28,22 @@ class KinematicModel:
     points: list             # list of point tuples (k points of dimension 2 or 3) for drawing
 
 
+def turn_periodic(model: KinematicModel) -> tuple:
+    """(n,) bool: does the task value repeat when joint i turns by 2 pi? Chains: every revolute
+    joint (it enters only through the sine and cosine of a rotation). FK expressions: when sympy's
+    own evaluation proves mu(q + 2 pi e_i) - mu(q) = 0 (cos(q + 2 pi) -> cos(q)); an expression it
+    cannot prove periodic (q * sin(q), cos(q / 2)) counts as not, which only means that the loop
+    clamps that joint at its limits instead of moving it a turn back inside."""
+    spec = model.spec
+    if spec.form != "fk":
+        return tuple(j.type == "revolute" for j in spec.joints)
+    out = []
+    for i, j in enumerate(spec.joints):
+        turned = {model.q[i]: model.q[i] + 2 * sp.pi}
+        out.append(j.type == "revolute" and all(sp.expand(f.subs(turned) - f) == 0 for f in model.task_values))
+    return tuple(out)
+
+
 def joint_symbols(n):
     return tuple(sp.Symbol(f"q{i}", real=True) for i in range(n))
 

@@ -180,16 +180,17 @@ def pose_start_rank(F, target, frame, weights, table_f, rot_weight, near, dist):
     d0 = w0 * x * x + w1 * y * y + w2 * z * z + wr * rot
     if d0 < near:
         return d0
-    K = table_f.shape[1]
-    for k in range(K):
-        dist[k] = 0.0
-    for i in range(9):
-        t = target[i // 3, i % 3]
-        for k in range(K):
-            dist[k] += table_f[i, k] * t
-    for k in range(K):
+    # |dR|_F^2 = 6 - 2 R:R_target: one pass over the rows with the target's entries as scalars
+    # (LLVM vectorises it over the rows; a pass per entry re-read dist nine times: 217 -> 128 ns)
+    c = 6.0 * wr
+    t0, t1, t2 = -2.0 * wr * target[0, 0], -2.0 * wr * target[0, 1], -2.0 * wr * target[0, 2]
+    t3, t4, t5 = -2.0 * wr * target[1, 0], -2.0 * wr * target[1, 1], -2.0 * wr * target[1, 2]
+    t6, t7, t8 = -2.0 * wr * target[2, 0], -2.0 * wr * target[2, 1], -2.0 * wr * target[2, 2]
+    for k in range(table_f.shape[1]):
         x, y, z = table_f[9, k] - px, table_f[10, k] - py, table_f[11, k] - pz
-        dist[k] = w0 * x * x + w1 * y * y + w2 * z * z + wr * (6.0 - 2.0 * dist[k])
+        dist[k] = (c + t0 * table_f[0, k] + t1 * table_f[1, k] + t2 * table_f[2, k] + t3 * table_f[3, k]
+                   + t4 * table_f[4, k] + t5 * table_f[5, k] + t6 * table_f[6, k] + t7 * table_f[7, k]
+                   + t8 * table_f[8, k] + w0 * x * x + w1 * y * y + w2 * z * z)
     return d0
 
 

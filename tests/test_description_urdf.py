@@ -256,7 +256,7 @@ def _chain_urdf(joints, branch):
     return "\n".join(lines)
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
 @given(random_chains())
 def test_random_urdf_chains_build_to_fk_equal_to_numpy_reference(case):
     joints, branch, seed = case

@@ -26,7 +26,7 @@ row = st.tuples(st.floats(-0.6, 0.6), st.sampled_from([0.0, math.pi / 2, -math.p
                 st.floats(-0.4, 0.4), st.booleans())
 count = [0]
 
-@settings(max_examples=6, deadline=None, suppress_health_check=list(HealthCheck))
+@settings(max_examples=6, deadline=None, suppress_health_check=list(HealthCheck), derandomize=True)
 @given(rows=st.lists(row, min_size=3, max_size=6), seed=st.integers(0, 2**31))
 def check(rows, seed):
     count[0] += 1

@@ -95,11 +95,11 @@ def test_a_far_start_is_replaced_by_the_nearest_table_row(rng):
         target = robot.fk(robot.random_q(rng))
         q0 = robot.random_q(rng)
         d, d0 = _numpy_distances(module, target, np.ones(6), robot.fk(q0))
-        result = robot.ik(target, q0, history=True)
+        result = robot.ik(target, q0, history=True, closed_form=False)  # the table under test
         first = module.START_Q[np.argmin(d)] if d.min() < d0 else q0
         assert np.array_equal(result.history[0], first)
         replaced += d.min() < d0
-        plain = robot.ik(target, q0, history=True, start_table=False)
+        plain = robot.ik(target, q0, history=True, start_table=False, closed_form=False)
         assert np.array_equal(plain.history[0], q0)
     assert replaced >= 5  # from a random q0 the table is nearer most of the time
 
@@ -110,7 +110,7 @@ def test_a_warm_start_is_kept_and_newton_never_uses_the_table(rng):
         q = robot.random_q(rng)
         target = robot.fk(q)
         q0 = np.clip(q + rng.normal(0.0, 1e-3, robot.dof), robot.lower, robot.upper)
-        result = robot.ik(target, q0, history=True)
+        result = robot.ik(target, q0, history=True, closed_form=False)
         assert np.array_equal(result.history[0], q0) and result.converged and result.restarts == 0
     planar = _module("planar2r").robot
     start = np.array([0.0, 0.0])  # the lecture's singular start: Newton must meet it, not a table row
@@ -126,8 +126,8 @@ def test_the_table_makes_fewer_iterations_from_random_starts():
     for _ in range(200):
         target = robot.fk(robot.random_q(rng))
         q0 = robot.random_q(rng)
-        a = robot.ik(target, q0)
-        b = robot.ik(target, q0, start_table=False)
+        a = robot.ik(target, q0, closed_form=False)  # numeric starts only: the table against none
+        b = robot.ik(target, q0, start_table=False, closed_form=False)
         assert a.converged and b.converged
         with_table.append(a.iterations)
         without.append(b.iterations)

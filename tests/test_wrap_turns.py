@@ -54,7 +54,7 @@ def test_a_solution_a_turn_past_the_limit_is_reached_without_a_restart():
     target = robot.fk(q_outside)
     q0 = q_outside + np.array([-0.025, 0.01, -0.01, 0.01, 0.0, -0.01])
     assert robot.within_limits(q0) and not robot.within_limits(q_outside)
-    result = robot.ik(target, q0, history=True)
+    result = robot.ik(target, q0, history=True, closed_form=False)  # the numeric path under test
     assert result.converged and result.restarts == 0
     assert np.array_equal(result.history[0], q0)  # a warm start: kept, not replaced by a table row
     assert robot.within_limits(result.q) and abs(result.q[0] - 0.02) < 1e-6

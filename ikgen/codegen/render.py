@@ -9,6 +9,7 @@ import math
 import re
 import string
 
+from ikgen.codegen.analytic import closed_form
 from ikgen.codegen.header import FORMAT_VERSION, body_sha256, generator_sha256, make_header
 from ikgen.codegen.kernels import plan_kernels
 from ikgen.codegen.starts import start_table
@@ -24,6 +25,7 @@ import numba
 import numpy as np
 
 from ikgen import runtime as _runtime
+from ikgen.runtime import analytic as _analytic
 from ikgen.runtime import lie as _lie
 from ikgen.runtime import loop as _loop
 from ikgen.runtime import solver as _solver
@@ -67,6 +69,10 @@ START_ROT_WEIGHT = $rot_weight  # $rot_weight_doc
 START_NEAR = $near  # a q0 nearer its target than this (1e-4 reach^2) is kept without ranking
 _START_F_BY_COLUMN = np.ascontiguousarray(START_F.T)  # (columns, rows): the ranking vectorises over rows
 
+# Closed-form start (codegen/analytic.py): $closed_form_doc
+CLOSED_FORM = $closed_form
+CLOSED_FORM_GEOMETRY = np.array($closed_form_geometry)
+
 
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch
 WORKSPACE_SIZE = $ws_size
@@ -99,8 +105,8 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
         return
     F = $value_view
     J = _loop.view2d(ws, _J_AT, $task_dim, $dof)
-    _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, WRAPS, HOLD_AT_LIMITS,
-                START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
+    _loop.solve(fk_jacobian, $residual, $rank, $seed, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, WRAPS,
+                HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, CLOSED_FORM_GEOMETRY,
                 target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out, info, hist)
 
 
@@ -125,9 +131,9 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
                 info_out[i, 0] = _loop.INVALID
                 continue
             ip[3] = iparams[3] + i
-            _loop.solve(fk_jacobian, $residual, $rank, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
+            _loop.solve(fk_jacobian, $residual, $rank, $seed, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
                         WRAPS, HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
-                        targets[i], q0s[i], params, ip, F, J, scratch, q_out[i], info_out[i], hist)
+                        CLOSED_FORM_GEOMETRY, targets[i], q0s[i], params, ip, F, J, scratch, q_out[i], info_out[i], hist)
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).
@@ -156,6 +162,12 @@ def _table(rows, width) -> str:
     return "np.array([\n" + ",\n".join("    " + _floats(row) for row in rows) + ",\n])"
 
 
+_CLOSED_FORM_DOC = {
+    None: "none for this arm; every start is numeric",
+    "three_parallel": ("axes 2-4 parallel and axes 5, 6 meeting (the UR family); a DLS\n# solve "
+                       "starts from the exact answer nearest q0 (runtime/analytic.py; layout there)"),
+}
+
 _TURN = 2 * math.pi - 1e-9  # limits at least this far apart let a joint turn a full circle
 
 
@@ -177,6 +189,7 @@ def render_module(spec, model, source_label: str) -> str:
     docstring = f"Kinematic kernels for {spec.name!r}: {kinds} joint(s); {task_doc}."
     fk_kernel = next(k for k in kernels if k.name == "fk")
     table_q, table_f, rot_weight, near = start_table(spec, fk_kernel)
+    form, geometry = closed_form(spec, kernels)
     body = _MODULE.substitute(
         docstring=docstring,
         format_version=FORMAT_VERSION,
@@ -219,6 +232,10 @@ def render_module(spec, model, source_label: str) -> str:
         rot_weight_doc=("m^2 per unit |dR|_F^2 in the ranking (lie.pose_start_rank)" if spec.task == "pose"
                         else "unused: a vector task has no rotation"),
         near=repr(near),
+        closed_form=repr(form),
+        closed_form_doc=_CLOSED_FORM_DOC[form],
+        closed_form_geometry=_floats(geometry),
+        seed="_analytic.three_parallel_seed" if form == "three_parallel" else "_analytic.no_seed",
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",
     )
     header = make_header(source_label, spec.sha256(), generator_sha256(), RUNTIME_SHA256, body_sha256(body))

@@ -12,7 +12,7 @@ import os
 
 from ikgen.errors import StaleGeneratedError
 
-_JITTED_SOURCES = ("codes.py", "layout.py", "linalg.py", "lie.py", "loop.py", "rotations.py")
+_JITTED_SOURCES = ("analytic.py", "codes.py", "layout.py", "linalg.py", "lie.py", "loop.py", "rotations.py")
 
 
 def _runtime_sha256() -> str:

@@ -4,12 +4,16 @@ from __future__ import annotations
 
 STALL_WINDOW = 2  # iterations over which a DLS start must cut its error by 20 % (loop.py)
 START_TABLE_ROWS = 128  # configurations in a generated module's start table (codegen/starts.py)
+# float64 entries of a closed-form start's geometry (runtime/analytic.py has the layout)
+THREE_PARALLEL_SIZE = 3 * 5 + 3 * 3 + 3 + 9 + 3 * 3 + 1 + 3  # 49
+CLOSED_FORM_ANSWERS = 8  # at most this many closed-form answers are compared (runtime/analytic.py)
+CLOSED_FORM_WORK = CLOSED_FORM_ANSWERS * 14  # each: cos and sin of its 6 joints, exact flag, distance
 
 
 def scratch_size(n: int, m: int) -> int:
     """float64 entries of the ``scratch`` buffer of ``loop.solve`` for n joints and an m-row task:
     q, dq, best q, gradient, reciprocal pivots, the last q (n each), error (m), J^T W J (n x n), the factored
     matrix (k x k) and a right-hand side (2k) with k = max(m, n), a 3x3 work matrix, the stall window,
-    the distances of the start table's rows to the target."""
+    the distances of the start table's rows to the target, the closed-form answers compared."""
     k = max(m, n)
-    return 6 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW + START_TABLE_ROWS
+    return 6 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW + START_TABLE_ROWS + CLOSED_FORM_WORK

@@ -10,7 +10,9 @@ Packed arguments (few arguments keep the Python -> numba call cheap):
                         seed, frame (0 base, 1 tool; pose tasks), attempt_iter (dls: iterations per start),
                         global aids (dls; bits, codes.AID_*): 1 = start from the nearest table entry when it
                         is nearer than q0; 2 = move an iterate past a limit of a joint of ``wraps`` a turn
-                        back inside (0: a local solve from q0 that clamps at the limits, ik_path's warm pass)
+                        back inside (0: a local solve from q0 that clamps at the limits, ik_path's warm pass);
+                        4 = start from the closed-form answer nearest q0 (full-pose targets of arms
+                        with one: ``seed``)
     info    float64[8]: out: status, iterations, restarts, error, position error, orientation error,
                         number of history rows written, number of FK + Jacobian evaluations
     hist    float64[H, n + 1]: out: every iterate q (columns 0..n-1) and its error (column n);
@@ -21,6 +23,8 @@ Packed arguments (few arguments keep the Python -> numba call cheap):
                         and (by column) their poses (rotation row-major, position) or task values;
                         rot_weight (m^2 per unit |dR|_F^2) ranks them (lie.pose_start_rank);
                         a q0 nearer than table_near is kept without ranking the table.
+    seed, geometry      a closed-form start (runtime/analytic.py) and the arm's geometry for it;
+                        analytic.no_seed for arms without one.
 """
 from __future__ import annotations
 
@@ -35,6 +39,7 @@ from numba.extending import intrinsic, overload
 from numba.np.arrayobj import make_array, populate_array
 
 from ikgen.runtime.codes import (  # noqa: F401  (re-exported: loop.CONVERGED etc.)
+    AID_CLOSED_FORM,
     AID_START_TABLE,
     AID_WRAP_TURNS,
     CONVERGED,
@@ -50,6 +55,7 @@ from ikgen.runtime.codes import (  # noqa: F401  (re-exported: loop.CONVERGED et
     TIMEOUT,
 )
 from ikgen.runtime.layout import STALL_WINDOW as _STALL_WINDOW
+from ikgen.runtime.layout import CLOSED_FORM_WORK as _CLOSED_FORM_WORK
 from ikgen.runtime.layout import START_TABLE_ROWS as _START_TABLE_ROWS
 from ikgen.runtime.linalg import ldl_solve, lu_solve
 
@@ -302,14 +308,15 @@ def _better(within, err, have_best, best_within, best):
 
 
 @numba.njit(inline="always")  # inlined into each generated entry point: the kernels become static calls
-def solve(fkj, residual, rank, n, m, lower, upper, continuous, wraps, hold, table_q, table_f, rot_weight, table_near,
-          target, q0, params, iparams, F, J, scratch, q_out, info, hist):
+def solve(fkj, residual, rank, seed, n, m, lower, upper, continuous, wraps, hold, table_q, table_f, rot_weight,
+          table_near, geometry, target, q0, params, iparams, F, J, scratch, q_out, info, hist):
     """Solve residual(fk(q)) = 0 from q0; see the module docstring for the packed arguments.
 
     fkj(q, F, J) fills the task value F and Jacobian J at q; residual(F, target, frame, J, e,
     weights, work) fills e and returns (error, position error, orientation error); rank(F, target,
     frame, weights, table_f, rot_weight, near, dist) returns q0's distance to the target and fills
-    the start table's when q0's is at least near (lie.pose_start_rank).
+    the start table's when q0's is at least near (lie.pose_start_rank); seed(geometry, target, q0,
+    n, lower, upper, continuous, q, answers) writes a closed-form start into q (analytic.py).
     scratch: float64[scratch_size(n, m)] work space (nothing is allocated here, so a solve
     called from Python costs no allocation). The answer written to q_out is the best iterate
     found (within limits when one was); status CONVERGED means its own FK matched the target
@@ -373,11 +380,25 @@ def solve(fkj, residual, rank, n, m, lower, upper, continuous, wraps, hold, tabl
     recent = scratch[o:o + _STALL_WINDOW]
     o += _STALL_WINDOW
     dist = scratch[o:o + _START_TABLE_ROWS]  # of the start table's rows to the target
+    o += _START_TABLE_ROWS
+    answers = scratch[o:o + _CLOSED_FORM_WORK]  # the closed-form starts compared (analytic.py)
     rng = np.uint64(iparams[3]) * np.uint64(0x2545F4914F6CDD1D) + np.uint64(1)
 
     for i in range(n):
         q[i] = q0[i]
     _project(q, n, lower, upper, continuous, wraps, method == DLS, False)
+    if method == DLS and (iparams[6] & AID_CLOSED_FORM) != 0:
+        # a closed form holds for the full pose only: not with a masked component
+        full = True
+        for r in range(m):
+            full = full and weights[r] > 0.0
+        if full:
+            # q0's nearest exact answer: its pose is nearer than table_near, so the table is not
+            # ranked; if it fails after all (a target out of reach), restarts rank the table
+            if not seed(geometry, target, q0, n, lower, upper, continuous, q, answers):
+                for i in range(n):  # no answer within the limits: q0 after all
+                    q[i] = q0[i]
+                _project(q, n, lower, upper, continuous, wraps, True, False)
 
     total = 0
     restarts = 0

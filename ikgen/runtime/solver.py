@@ -222,7 +222,7 @@ class Robot:
         return value
 
     def _check_options(self, method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter,
-                       timeout, history=False, start_table=True):
+                       timeout, history=False, start_table=True, closed_form=True):
         """Validated (params, iparams) arrays for the loop (see ikgen.runtime.loop)."""
         if not isinstance(method, str) or method not in METHODS:
             raise SolverInputError(f"method: {_short(method)} is not one of: {', '.join(METHODS)}"
@@ -242,21 +242,23 @@ class Robot:
                 raise SolverInputError(f"{name}: expected an integer from 0 to {MAX_ITER}, found {_short(value)}")
         if not _is_int(seed) or not -2**63 <= seed < 2**63:
             raise SolverInputError(f"seed: expected an integer (64-bit), found {_short(seed)}")
-        if not isinstance(start_table, (bool, np.bool_)):
-            raise SolverInputError(f"start_table: expected True or False, found {_short(start_table)}")
+        for name, value in (("start_table", start_table), ("closed_form", closed_form)):
+            if not isinstance(value, (bool, np.bool_)):
+                raise SolverInputError(f"{name}: expected True or False, found {_short(value)}")
         if history and max_iter + max_restarts + 1 > MAX_HISTORY_ROWS:
             raise SolverInputError(f"history: max_iter + max_restarts is {max_iter + max_restarts}; at most "
                                    f"{MAX_HISTORY_ROWS - 1} with history=True (lower max_iter)")
         # the loop's packed options, then the task weights (unit here; _with_weights sets others)
         params = np.concatenate([[tol, damping, step_max, timeout or 0.0], np.ones(self.task_dim)])
         iparams = np.array([METHODS[method], max_iter, max_restarts, seed, FRAMES[frame], attempt_iter,
-                            _codes.AID_WRAP_TURNS | (_codes.AID_START_TABLE if start_table else 0)],
+                            _codes.AID_WRAP_TURNS | (_codes.AID_START_TABLE if start_table else 0)
+                            | (_codes.AID_CLOSED_FORM if closed_form else 0)],
                            dtype=np.int64)
         return params, iparams
 
     def ik(self, target, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
            weights=None, frame="base", history=False, damping=0.1, step_max=3.0,
-           attempt_iter=50, timeout=None, start_table=True) -> IKResult:
+           attempt_iter=50, timeout=None, start_table=True, closed_form=True) -> IKResult:
         """Solve fk(q) = target.
 
         target: (m,) for vector tasks; for pose robots a (4, 4) T_base_tool or a (3,) position.
@@ -277,9 +279,12 @@ class Robot:
         restart from the next nearest before random draws; False: the first start is always q0.
         Either way an iterate that passes a limit of a joint whose limits span a full turn (and
         whose FK repeats every turn, module.WRAPS) moves a turn back inside rather than stopping
-        at the limit: the same pose, within the limits."""
+        at the limit: the same pose, within the limits.
+        closed_form (dls, full-pose targets): for arms with a closed-form IK (module.CLOSED_FORM, e.g.
+        the UR family) start from its exact answer nearest q0 within the limits (the loop
+        confirms it by FK, usually in no iteration); False: numeric starts only."""
         key = (method, tol, max_iter, max_restarts, seed, frame, damping, step_max, attempt_iter, timeout, history,
-               start_table)
+               start_table, closed_form)
         try:  # the memo inline: this line runs at control-loop rates
             params, iparams = self._options_memo[key]
         except (KeyError, TypeError):
@@ -356,7 +361,7 @@ class Robot:
 
     def ik_batch(self, targets, q0=None, method="dls", tol=1e-10, max_iter=None, max_restarts=None, seed=0,
                  weights=None, frame="base", damping=0.1, step_max=3.0, attempt_iter=50,
-                 threads=None, progress=None, start_table=True) -> BatchResult:
+                 threads=None, progress=None, start_table=True, closed_form=True) -> BatchResult:
         """Solve many independent problems in parallel over the machine's cores (numba prange).
 
         targets: (N, 4, 4) or (N, 3) for pose robots, (N, m) otherwise; q0: None, (n,) or (N, n).
@@ -365,7 +370,7 @@ class Robot:
         e.g. ``ikgen.progress.Progress("ik")``; the batch then runs in chunks of 4096 problems.
         Options as for :meth:`ik` (no timeout)."""
         params, iparams = self._options(method, tol, max_iter, max_restarts, seed, frame, damping, step_max,
-                                        attempt_iter, None, False, start_table)
+                                        attempt_iter, None, False, start_table, closed_form)
         target_arr, w = self._targets(targets, weights)
         params = _with_weights(params, w)
         q0_arr = self._guesses(q0, target_arr.shape[0])

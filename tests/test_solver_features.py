@@ -6,6 +6,7 @@ import math
 import os
 
 import numpy as np
+import pytest
 
 import ikgen
 from conftest import GENERATED, ROBOTS, run_cli
@@ -179,3 +180,32 @@ def test_ik_all_with_a_position_only_target_leaves_orientation_free(ur5, rng):
     assert len(solutions) >= 2  # a position alone has a continuum of solutions: several distinct ones
     for s in solutions:
         assert np.linalg.norm(ur5.fk(s.q)[:3, 3] - p) < 1e-9
+
+
+def test_ik_calls_the_compiled_entry_point_after_its_first_solve_and_still_takes_any_array():
+    """After the first solve the facade skips numba's dispatcher; inputs of other types, layouts
+    or flags still take the validating path (converted) and give the same answer."""
+    from generated import ur5_urdf
+    from ikgen.runtime.solver import Robot
+
+    robot = Robot(ur5_urdf)
+    assert robot._solve_into == robot._first_solve_into
+    T = robot.fk(np.array([0.1, -0.9, 1.2, -0.4, 0.8, 0.3]))
+    first = robot.ik(T)
+    assert robot._solve_into != robot._first_solve_into and first.converged
+    frozen = T.copy()
+    frozen.flags.writeable = False
+    for target in (T, frozen, np.asfortranarray(T), T.tolist(), np.array(T, dtype=np.longdouble)):
+        again = robot.ik(target, q0=np.zeros(12)[::2])
+        assert again.converged and np.abs(robot.fk(again.q) - T).max() < 1e-9
+    assert np.array_equal(robot.ik(T).q, first.q)
+
+
+def test_ik_result_fields_and_their_checks():
+    from ikgen.runtime.solver import IKResult
+
+    r = IKResult(np.zeros(2), True, "converged", 3, 0, 1e-12, 1e-12, 0.0)
+    assert (r.converged, r.status, r.iterations, r.restarts, r.error) == (True, "converged", 3, 0, 1e-12)
+    assert "converged=True" in repr(r) and r.to_dict()["iterations"] == 3
+    with pytest.raises(ValueError):
+        IKResult(np.zeros(2), True, "stalled", 3, 0, 1.0, 1.0, 0.0)

@@ -32,6 +32,7 @@ import numba
 from ikgen.runtime.layout import THREE_PARALLEL_SIZE  # noqa: F401  (the layout below)
 
 TWO_PI = 2.0 * math.pi
+_PER_TURN = 1.0 / TWO_PI
 _DEGENERATE = 1e-12  # |A| + |B| below this: the angle does not change the sp4 value (any angle)
 
 
@@ -87,7 +88,8 @@ def _unit(x, y):
     r = math.sqrt(x * x + y * y)
     if r < 1e-300:
         return 1.0, 0.0
-    return x / r, y / r
+    inv = 1.0 / r
+    return x * inv, y * inv
 
 
 @numba.njit(inline="always")
@@ -110,8 +112,9 @@ def sp4(h, k, p, d):
     R = math.sqrt(A * A + B * B)
     if R < _DEGENERATE:
         return 1.0, 0.0, 1.0, 0.0, 1, abs(C) < 1e-9
-    cp, sp = A / R, B / R  # t = phi +- acos(C / R), phi = atan2(B, A)
-    ratio = C / R
+    inv = 1.0 / R
+    cp, sp = A * inv, B * inv  # t = phi +- acos(C / R), phi = atan2(B, A)
+    ratio = C * inv
     if ratio >= 1.0:
         return cp, sp, cp, sp, 1, ratio <= 1.0 + 1e-9
     if ratio <= -1.0:
@@ -138,8 +141,8 @@ def _nearest_turn(t, q0, lower, upper, continuous):
     """The value t + 2 pi j nearest q0 within [lower, upper] (into [-pi, pi) for a continuous
     joint); NaN when no turn of t lies within the limits."""
     if continuous:
-        return t - TWO_PI * math.floor((t + math.pi) / TWO_PI)
-    t = t + TWO_PI * math.floor((q0 - t) / TWO_PI + 0.5)
+        return t - TWO_PI * math.floor((t + math.pi) * _PER_TURN)
+    t = t + TWO_PI * math.floor((q0 - t) * _PER_TURN + 0.5)
     if t > upper:
         t -= TWO_PI
     elif t < lower:

@@ -24,7 +24,6 @@ MAX_ITER = 10_000_000        # iteration budgets beyond this are a typo (and ove
 MAX_HISTORY_ROWS = 1_000_000  # history=True allocates max_iter + max_restarts + 1 rows up front
 
 
-@dataclass
 class IKResult:
     """One IK answer.
 
@@ -32,19 +31,58 @@ class IKResult:
     (every |error component| < tol for vector tasks; position and rotation error norms < tol for
     pose tasks) and q is within the joint limits. error: that measure at q (m or rad);
     position_error / orientation_error: its parts for pose tasks. status: one of
-    converged, max_iter, singular, stalled, out_of_limits, nonfinite. history: (k, n) iterates
-    and history_error: (k,) their errors, when requested."""
+    converged, max_iter, singular, stalled, out_of_limits, nonfinite, timeout. iterations,
+    restarts: what the solve took. history: (k, n) iterates and history_error: (k,) their
+    errors, when requested.
 
-    q: np.ndarray
-    converged: bool
-    status: str
-    iterations: int
-    restarts: int
-    error: float
-    position_error: float
-    orientation_error: float
-    history: np.ndarray | None = field(default=None, repr=False)
-    history_error: np.ndarray | None = field(default=None, repr=False)
+    The fields other than q and the history are read from the loop's info vector when asked
+    for: a control loop reads one or two of them, and building all eight took ~0.27 us of a
+    ~3 us solve."""
+
+    __slots__ = ("q", "_info", "history", "history_error")
+
+    def __init__(self, q, converged, status, iterations, restarts, error, position_error, orientation_error,
+                 history=None, history_error=None):
+        if status not in _codes.STATUS_NAMES or bool(converged) != (status == "converged"):
+            raise ValueError(f"IKResult: status {status!r} with converged={converged!r}")
+        self.q = q
+        self._info = [float(_codes.STATUS_NAMES.index(status)), iterations, restarts, error, position_error,
+                      orientation_error]
+        self.history = history
+        self.history_error = history_error
+
+    @property
+    def converged(self) -> bool:
+        return self._info[0] == _CONVERGED
+
+    @property
+    def status(self) -> str:
+        return _STATUS_BY_CODE[self._info[0]]
+
+    @property
+    def iterations(self) -> int:
+        return int(self._info[1])
+
+    @property
+    def restarts(self) -> int:
+        return int(self._info[2])
+
+    @property
+    def error(self) -> float:
+        return self._info[3]
+
+    @property
+    def position_error(self) -> float:
+        return self._info[4]
+
+    @property
+    def orientation_error(self) -> float:
+        return self._info[5]
+
+    def __repr__(self):
+        return (f"IKResult(q={self.q!r}, converged={self.converged}, status={self.status!r}, "
+                f"iterations={self.iterations}, restarts={self.restarts}, error={self.error!r}, "
+                f"position_error={self.position_error!r}, orientation_error={self.orientation_error!r})")
 
     def to_dict(self) -> dict:
         out = {"q": [float(v) for v in self.q], "converged": bool(self.converged), "status": self.status,
@@ -54,6 +92,19 @@ class IKResult:
             out["history"] = self.history.tolist()
             out["history_error"] = self.history_error.tolist()
         return out
+
+
+_new_object = object.__new__
+
+
+def _result(q, info, history=None, history_error=None):
+    """An IKResult over the loop's info vector (a list: status, iterations, restarts, errors ...)."""
+    result = _new_object(IKResult)
+    result.q = q
+    result._info = info
+    result.history = history
+    result.history_error = history_error
+    return result
 
 
 def _complex(value) -> bool:
@@ -115,7 +166,8 @@ class Robot:
         # bound once: ik looks it up at control-loop rates; a compiled twin's unchecked entry point
         # (the facade passes it only arrays of the right dtype, layout and shape)
         self._kernels = getattr(module, "_UNCHECKED", module)
-        self._solve_into = self._kernels.solve_into
+        # replaced by the compiled entry point after the first solve (_first_solve_into)
+        self._solve_into = self._first_solve_into if self._kernels is module else self._kernels.solve_into
         self._all_finite, self._poses_ok, self._first_outside = _checks(module)
         self._ws = np.empty(module.WORKSPACE_SIZE)  # the loop's work space, reused by every ik call
         self._info = self._ws[:8]  # the loop writes its info vector here
@@ -126,6 +178,23 @@ class Robot:
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
+
+    def _first_solve_into(self, *args):
+        """The first solve goes through numba's dispatcher (which compiles solve_into or loads it
+        from the cache); later ones call the compiled entry point of that signature directly,
+        skipping the dispatcher's type resolution of 7 arrays (~0.2 us a call). The facade
+        passes only arrays of the types of that signature (float64 / int64, C-contiguous), which
+        is what made the dispatcher pick it."""
+        dispatcher = self.module.solve_into
+        dispatcher(*args)
+        overloads = getattr(dispatcher, "overloads", None)  # None: NUMBA_DISABLE_JIT, a plain function
+        if overloads is not None:
+            signature = tuple(dispatcher.typeof_pyval(a) for a in args)
+            compiled = overloads.get(signature)
+            if compiled is not None:
+                self._solve_into = compiled.entry_point
+                return
+        self._solve_into = dispatcher
 
     # -- kinematics ------------------------------------------------------------------------------
     def _q(self, q, what="q"):
@@ -309,18 +378,15 @@ class Robot:
         hist = np.empty((int(iparams[1] + iparams[2] + 1), self.dof + 1)) if history else self._no_history
         ws = self._ws  # reused: the jitted call holds the GIL, so no two solves share it at once
         self._solve_into(target_arr, q0_arr, params, iparams, q_out, ws, hist)
-        status, iterations, restarts, error, position_error, orientation_error, rows, _ = self._info.tolist()
-        if status == _INVALID:
+        info = self._info.tolist()
+        if info[0] == _INVALID:
             self._target(target, weights)
             self._guess(q0)
             raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
         if history:
-            k = int(rows)
-            return IKResult(q_out, status == _CONVERGED, _STATUS_BY_CODE[status], int(iterations),
-                            int(restarts), error, position_error, orientation_error,
-                            hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())
-        return IKResult(q_out, status == _CONVERGED, _STATUS_BY_CODE[status], int(iterations),
-                        int(restarts), error, position_error, orientation_error)
+            k = int(info[6])
+            return _result(q_out, info, hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())
+        return _result(q_out, info)
 
     # -- many problems -----------------------------------------------------------------------------
     def _targets(self, targets, weights):

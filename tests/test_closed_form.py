@@ -175,3 +175,14 @@ def test_a_masked_target_and_hard_poses_still_solve(rng):
     result = robot.ik(far, max_restarts=3)
     assert not result.converged and np.all(np.isfinite(result.q)) and robot.within_limits(result.q)
     assert 1.9 < result.position_error < 2.5
+
+
+@pytest.mark.parametrize("q5", [0.0, 1e-4, 0.02, 0.05, math.pi])
+def test_the_closed_form_is_exact_at_and_near_the_wrist_singularity(q5):
+    """q5 = 0 or pi lines axis 6 up with axes 2-4: q6 and q2 + q3 + q4 then share one turn, and
+    the angle of q2 + q3 + q4 comes from the turn of a vector normal to h (the other way fails
+    there); 0.05 rad is past the switch."""
+    robot = ur5_urdf.robot
+    target = robot.fk(np.array([0.3, -1.2, 0.9, -0.4, q5, 0.7]))
+    found, q, _ = _seed(ur5_urdf, target, np.zeros(6))
+    assert found and np.abs(robot.fk(q) - target).max() < 1e-9

@@ -33,6 +33,9 @@ from ikgen.runtime.layout import THREE_PARALLEL_SIZE  # noqa: F401  (the layout 
 
 TWO_PI = 2.0 * math.pi
 _PER_TURN = 1.0 / TWO_PI
+_PER_QUARTER = 2.0 / math.pi
+_QUARTER_HI = 1.5707963267341256  # pi/2 in two parts (Cody-Waite): r exact to ~1e-16
+_QUARTER_LO = 6.07710050650619224932e-11
 _DEGENERATE = 1e-12  # |A| + |B| below this: the angle does not change the sp4 value (any angle)
 
 
@@ -153,6 +156,23 @@ def _nearest_turn(t, q0, lower, upper, continuous):
 
 
 @numba.njit(inline="always")
+def _cos_sin(x):
+    """(cos x, sin x) to ~2e-9, for ranking the answers by their distance to q0 only: a quadrant
+    and polynomials without branches (libm's 12 calls for q0 took 0.1 us of the closed form's
+    0.76). x within +-1e6 rad."""
+    j = math.floor(x * _PER_QUARTER + 0.5)
+    r = (x - j * _QUARTER_HI) - j * _QUARTER_LO  # in [-pi/4, pi/4]
+    r2 = r * r
+    s = r * (1.0 + r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0)))))
+    c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40320.0 + r2 * (-1.0 / 3628800.0)))))
+    k = int(j) & 3  # cos: c, -s, -c, s and sin: s, c, -s, -c for quadrants 0..3
+    odd = (k & 1) == 1
+    cos_sign = 1.0 - 2.0 * (((k + 1) >> 1) & 1)
+    sin_sign = 1.0 - 2.0 * ((k >> 1) & 1)
+    return (s if odd else c) * cos_sign, (c if odd else s) * sin_sign
+
+
+@numba.njit(inline="always")
 def no_seed(g, target, q0, n, lower, upper, continuous, q, work):
     """For arms without a closed form: never a start."""
     return False
@@ -183,14 +203,22 @@ def three_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
     T_base_tool; q0, q: (6,); work: float64[layout.CLOSED_FORM_WORK] scratch.
 
     Angles stay (cos, sin) pairs until one answer is chosen, and the distance to q0 is
-    1 - cos(q - q0) per joint: 6 sine/cosine pairs of q0 and 6 atan2 for the chosen answer
-    instead of ~30 atan2 and acos for all 8 (0.3 against 1.8 us)."""
+    1 - cos(q - q0) per joint: 6 polynomial sine/cosine pairs of q0 and 6 atan2 for the chosen
+    answer instead of ~30 atan2 and acos for all 8. Cost per call (1000 UR5 targets): 1.76 us
+    with atan2 / acos everywhere, 0.76 with pairs, 0.64 with the polynomial, 0.55 with q2 + q3 + q4
+    from R5 h6 (one rotation instead of four)."""
     h1, h, h5, h6, x = _v(g, 0), _v(g, 3), _v(g, 6), _v(g, 9), _v(g, 12)
     o1, o2, c, u = _v(g, 15), _v(g, 18), _v(g, 21), _v(g, 24)
     a, b, c4 = _v(g, 36), _v(g, 39), _v(g, 42)
     d1, sg2, sg3, sg4 = g[45], g[46], g[47], g[48]
-    cos_q0 = (math.cos(q0[0]), math.cos(q0[1]), math.cos(q0[2]), math.cos(q0[3]), math.cos(q0[4]), math.cos(q0[5]))
-    sin_q0 = (math.sin(q0[0]), math.sin(q0[1]), math.sin(q0[2]), math.sin(q0[3]), math.sin(q0[4]), math.sin(q0[5]))
+    c0, s0 = _cos_sin(q0[0])
+    c1_, s1_ = _cos_sin(q0[1])
+    c2_, s2_ = _cos_sin(q0[2])
+    c3_, s3_ = _cos_sin(q0[3])
+    c4_, s4_ = _cos_sin(q0[4])
+    c5_, s5_ = _cos_sin(q0[5])
+    cos_q0 = (c0, c1_, c2_, c3_, c4_, c5_)
+    sin_q0 = (s0, s1_, s2_, s3_, s4_, s5_)
     # R = R_target R_M^T by columns: column j is R_target times row j of R_M
     t0 = (target[0, 0], target[1, 0], target[2, 0])
     t1 = (target[0, 1], target[1, 1], target[2, 1])
@@ -209,12 +237,19 @@ def three_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
         cc, sc, cd, sd, count5, exact5 = sp4(h, h5, h6, _dot(R1h, Rh6))
         w1 = _add(o1, _rot(h1, c1, -s1, w_o1))  # e1^-1(w): where axes 2-4 must carry c
         p6 = _mat_t(r0, r1, r2, R1h)
+        R1tRh6 = _rot(h1, c1, -s1, Rh6)
         for i5 in range(count5):
             c5, s5 = (cc, sc) if i5 == 0 else (cd, sd)
             c6, s6 = sp1(h6, p6, _rot(h5, c5, -s5, h))
-            # rot(h, q2 + q3 + q4) = R1^T R R6^T R5^T: its angle from the turn of x normal to h
-            y = _rot(h1, c1, -s1, _mat(r0, r1, r2, _rot(h6, c6, -s6, _rot(h5, c5, -s5, x))))
-            ct, st = sp1(h, x, y)
+            # rot(h, q2 + q3 + q4) R5 R6 = R1^T R, so rot(h, q2 + q3 + q4) (R5 h6) = R1^T R h6; near
+            # the wrist singularity (R5 h6 along h) its angle comes from the turn of x normal to h:
+            # rot(h, q2 + q3 + q4) = R1^T R R6^T R5^T
+            v5 = _rot(h5, c5, s5, h6)
+            along = _dot(h, v5)
+            if along * along < 0.999:
+                ct, st = sp1(h, v5, R1tRh6)
+            else:
+                ct, st = sp1(h, x, _rot(h1, c1, -s1, _mat(r0, r1, r2, _rot(h6, c6, -s6, _rot(h5, c5, -s5, x)))))
             dvec = _sub(_sub(w1, o2), _rot(h, ct, st, c4))
             ce, se, cf, sf, count3, exact3 = sp3(h, b, (-a[0], -a[1], -a[2]), math.sqrt(_dot(dvec, dvec)))
             for i3 in range(count3):

@@ -112,6 +112,9 @@ def _parser():
     s.add_argument("--no-start-table", action="store_true",
                    help="dls: always start from --guess (default: from the module's start-table entry "
                         "nearest the target when it is nearer than the guess)")
+    s.add_argument("--no-closed-form", action="store_true",
+                   help="dls: numeric starts only (default: arms with a closed-form IK, e.g. the UR family, "
+                        "start from its exact answer nearest the guess)")
     s.add_argument("--compiled", action="store_true",
                    help="solve on the module's compiled twin (compiled first when missing; see: ikgen compile)")
     s.add_argument("--base", metavar="LINK", help="URDF: base link")
@@ -247,7 +250,7 @@ def _cmd_solve(args):
                               args.json)
         result = robot.ik(target, q0=args.guess, method=args.method, tol=args.tol, max_iter=args.max_iter,
                           max_restarts=args.restarts, seed=args.seed, history=bool(pictures), timeout=args.timeout,
-                          start_table=not args.no_start_table)
+                          start_table=not args.no_start_table, closed_form=not args.no_closed_form)
     except ikgen.SolverInputError as exc:
         name, sep, rest = str(exc).partition(": ")
         flag = _FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))

@@ -159,6 +159,12 @@ def test_cli_solves_a_full_pose_given_as_quaternion(ur5, rng):
     q = np.array(json.loads(proc.stdout)["q"])
     pos, rot = pose_errors(ur5, q, T)
     assert pos < 1e-9 and rot < 1e-9
+    assert json.loads(proc.stdout)["iterations"] == 0  # the UR5's closed-form start
+    proc = run_cli("solve", "robots/ur5.yaml", "--target", *(repr(float(v)) for v in T[:3, 3]), "--quat",
+                   *(repr(float(v)) for v in (qx, qy, qz, qw)), "--json", "--no-closed-form")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["iterations"] > 0
+    assert max(pose_errors(ur5, np.array(json.loads(proc.stdout)["q"]), T)) < 1e-9
     proc = run_cli("solve", "robots/planar2r.yaml", "--target", "1", "1", "--all", "--json")
     assert proc.returncode == 0, proc.stderr
     assert len(json.loads(proc.stdout)["solutions"]) == 2

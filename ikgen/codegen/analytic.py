@@ -33,7 +33,7 @@ def _rot(k, t):
 
 def _poe(axes, points, M, q):
     T = np.eye(4)
-    for h, o, t in zip(axes, points, q):
+    for h, o, t in zip(axes, points, q, strict=True):
         E = np.eye(4)
         E[:3, :3] = _rot(h, t)
         E[:3, 3] = o - E[:3, :3] @ o

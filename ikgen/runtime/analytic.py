@@ -208,7 +208,7 @@ def three_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
     with atan2 / acos everywhere, 0.76 with pairs, 0.64 with the polynomial, 0.55 with q2 + q3 + q4
     from R5 h6 (one rotation instead of four)."""
     h1, h, h5, h6, x = _v(g, 0), _v(g, 3), _v(g, 6), _v(g, 9), _v(g, 12)
-    o1, o2, c, u = _v(g, 15), _v(g, 18), _v(g, 21), _v(g, 24)
+    o1, o2, u = _v(g, 15), _v(g, 18), _v(g, 24)  # c itself (g[21:24]) enters through u and c4
     a, b, c4 = _v(g, 36), _v(g, 39), _v(g, 42)
     d1, sg2, sg3, sg4 = g[45], g[46], g[47], g[48]
     c0, s0 = _cos_sin(q0[0])

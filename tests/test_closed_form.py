@@ -186,3 +186,18 @@ def test_the_closed_form_is_exact_at_and_near_the_wrist_singularity(q5):
     target = robot.fk(np.array([0.3, -1.2, 0.9, -0.4, q5, 0.7]))
     found, q, _ = _seed(ur5_urdf, target, np.zeros(6))
     assert found and np.abs(robot.fk(q) - target).max() < 1e-9
+
+
+def test_without_an_answer_within_the_limits_there_is_no_closed_form_start(rng):
+    """Limits that no answer fits (a 0.02 rad box around a q0 far from every answer): False (the
+    loop then starts from q0 again)."""
+    robot = ur5_urdf.robot
+    q_true = np.array([0.4, -1.0, 1.3, -0.6, 0.9, 0.2])
+    q0 = q_true + 1.0
+    q = np.full(6, np.nan)
+    work = np.zeros(CLOSED_FORM_WORK)
+    found = analytic.three_parallel_seed(ur5_urdf.CLOSED_FORM_GEOMETRY, robot.fk(q_true), q0, 6, q0 - 0.01, q0 + 0.01,
+                                         ur5_urdf.CONTINUOUS, q, work)
+    assert not found
+    found, q, _ = _seed(ur5_urdf, robot.fk(q_true), q0)  # the module's own limits: found
+    assert found and np.abs(robot.fk(q) - robot.fk(q_true)).max() < 1e-9

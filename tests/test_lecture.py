@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import run_cli
+from tests.helpers import run_cli
 
 PI = math.pi
 

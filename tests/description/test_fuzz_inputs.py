@@ -15,8 +15,8 @@ from hypothesis import strategies as st
 
 import ikgen
 from ikgen.errors import IkgenError
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT_TEXTS = {p.name: p.read_text(encoding="utf-8") for p in sorted((ROOT / "robots").glob("*.yaml"))}
 _TMP = tempfile.TemporaryDirectory(prefix="ikgen-fuzz-")
 FUZZ_FILE = Path(_TMP.name) / "fuzz.yaml"

@@ -22,8 +22,8 @@ from ikgen.api import import_generated
 from ikgen.description.urdf import load_urdf, sanitise_name
 from ikgen.errors import DescriptionError
 from ikgen.runtime.lie import rotation_error
+from tests.helpers import ROOT
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ROBOTS = os.path.join(ROOT, "robots")
 UR5_URDF = os.path.join(ROBOTS, "urdf", "ur5_robot.urdf")
 PANDA_URDF = os.path.join(ROBOTS, "urdf", "panda.urdf")
@@ -511,7 +511,7 @@ def test_real_process_exit_code_and_stderr(tmp_path):
     """The real `python -m ikgen build` on a billion-laughs file and on an ambiguous real URDF."""
     bomb = tmp_path / "bomb.urdf"
     bomb.write_text(LAUGHS)
-    env = dict(os.environ, PYTHONPATH=ROOT)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
     for args in ([str(bomb)], [UR5_URDF]):
         proc = subprocess.run([sys.executable, "-m", "ikgen", "build", *args, "--out", str(tmp_path / "g")],
                               cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)

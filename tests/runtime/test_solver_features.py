@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import ikgen
-from conftest import GENERATED, ROBOTS, run_cli
+from tests.helpers import GENERATED, ROBOTS, run_cli
 from ikgen.api import import_generated, read_spec, robot_files
 from ikgen.runtime.lie import matrix_to_quat, rotation_error
 from ikgen.runtime.targets import pose

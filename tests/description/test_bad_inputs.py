@@ -20,8 +20,8 @@ import pytest
 
 import ikgen
 from ikgen.errors import DescriptionError
+from tests.helpers import ROOT, assert_one_line_error, run_cli, run_python
 
-ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT / "tests" / "bad_inputs"
 CASES = sorted(CORPUS.glob("*.yaml"))
 TIMEOUT = 120  # generous: a hung parser fails the test instead of hanging it
@@ -31,33 +31,6 @@ def _expectation(path: Path) -> str:
     first = path.read_bytes().split(b"\n", 1)[0].decode("utf-8")
     assert first.startswith("# expect: "), f"{path.name}: first line must be '# expect: ...'"
     return first[len("# expect: "):]
-
-
-def _env():
-    env = dict(os.environ)
-    env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
-    env.setdefault("IKGEN_CACHE_DIR", "/tmp/ikgen-cache-tests")
-    return env
-
-
-def run_cli(args, cwd=ROOT, timeout=TIMEOUT):
-    return subprocess.run([sys.executable, "-m", "ikgen", *args], cwd=cwd, env=_env(), capture_output=True,
-                          text=True, timeout=timeout)
-
-
-def assert_one_line_error(proc, expected=None, contains=()):
-    """Exit 2, stdout empty, stderr exactly one 'ikgen: error: ' line (== expected when given)."""
-    assert "Traceback" not in proc.stderr, proc.stderr
-    assert proc.returncode == 2, (proc.returncode, proc.stderr)
-    assert proc.stdout == ""
-    lines = proc.stderr.splitlines()
-    assert len(lines) == 1 and proc.stderr.endswith("\n"), proc.stderr
-    assert lines[0].startswith("ikgen: error: "), lines[0]
-    if expected is not None:
-        assert lines[0] == "ikgen: error: " + expected
-    for part in contains:
-        assert part in lines[0], (part, lines[0])
-    return lines[0]
 
 
 def test_corpus_is_complete():
@@ -100,7 +73,7 @@ def cli_runs(tmp_path_factory):
     def one(path):
         out = base / path.stem / "generated"
         rel = os.path.relpath(path, ROOT)
-        return path, rel, out, run_cli(["build", rel, "--out", str(out)])
+        return path, rel, out, run_cli("build", rel, "--out", str(out), timeout=TIMEOUT)
 
     with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
         return {p: r for p, *r in pool.map(one, CASES)}
@@ -162,7 +135,7 @@ def test_generated_cases_api_and_cli(name, tmp_path):
     for part in parts:
         assert part in message, (part, message)
     out = tmp_path / "generated"
-    proc = run_cli(["build", path.name, "--out", str(out)], cwd=tmp_path)
+    proc = run_cli("build", path.name, "--out", str(out), cwd=tmp_path, timeout=TIMEOUT)
     line = assert_one_line_error(proc, contains=parts)
     assert line.startswith(f"ikgen: error: {path.name}")
     assert not out.exists()
@@ -176,7 +149,7 @@ def test_file_name_with_newline_cannot_inject_code(tmp_path):
     shutil.copy(ROOT / "robots" / "planar2r.yaml", path)
     with pytest.raises(DescriptionError, match="file name contains a control character"):
         ikgen.read_spec(path)
-    proc = run_cli(["build", name, "--out", "generated"], cwd=tmp_path)
+    proc = run_cli("build", name, "--out", "generated", cwd=tmp_path, timeout=TIMEOUT)
     assert_one_line_error(proc, contains=["file name contains a control character"])
     assert not (tmp_path / "generated").exists()
     assert not (tmp_path / "MARKER").exists()
@@ -199,7 +172,7 @@ def test_hostile_files_never_run_code(tmp_path):
     jobs = [["build", p.name, "--out", "generated"] for p in HOSTILE]
     jobs += [["solve", p.name, "--target", "1"] for p in HOSTILE[:4]]
     with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
-        procs = list(pool.map(lambda args: run_cli(args, cwd=tmp_path), jobs))
+        procs = list(pool.map(lambda args: run_cli(*args, cwd=tmp_path, timeout=TIMEOUT), jobs))
     for args, proc in zip(jobs, procs):
         assert_one_line_error(proc)
         assert not marker.exists(), args
@@ -208,8 +181,7 @@ def test_hostile_files_never_run_code(tmp_path):
               "for f in sorted(glob.glob('*.yaml')):\n"
               "    try:\n        ikgen.load(f)\n    except ikgen.DescriptionError:\n        pass\n"
               "    else:\n        raise SystemExit('accepted ' + f)\n")
-    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=_env(), capture_output=True,
-                          text=True, timeout=TIMEOUT)
+    proc = run_python(script, cwd=tmp_path, timeout=TIMEOUT)
     assert proc.returncode == 0, proc.stderr
     assert not marker.exists()
     assert not (tmp_path / "generated").exists()
@@ -225,6 +197,6 @@ def test_marker_check_can_fail(tmp_path):
 def test_alias_bomb_is_bounded():
     """'billion laughs' with aliases (9 levels x 9 references ~ 4e8 values) finishes - the timeout
     is generous; before the fix it ran for minutes."""
-    proc = run_cli(["build", "tests/bad_inputs/alias_bomb.yaml", "--out", "/nonexistent/never-written"],
+    proc = run_cli("build", "tests/bad_inputs/alias_bomb.yaml", "--out", "/nonexistent/never-written",
                    timeout=60)
     assert_one_line_error(proc, contains=["values once YAML aliases (*name) are expanded"])

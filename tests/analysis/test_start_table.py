@@ -14,7 +14,7 @@ from ikgen.errors import SolverInputError
 from ikgen.runtime import lie
 from ikgen.runtime.layout import START_TABLE_ROWS
 
-from conftest import ROBOTS
+from tests.helpers import ROBOTS
 
 NAMES = sorted(f[:-5] for f in os.listdir(ROBOTS) if f.endswith(".yaml"))
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from conftest import GENERATED, ROBOTS
+from tests.helpers import GENERATED, ROBOTS
 from ikgen.api import import_generated, read_spec, robot_files
 from ikgen.symbolic.model import build_model
 

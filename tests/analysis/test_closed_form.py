@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import ROBOTS
+from tests.helpers import ROBOTS
 
 from generated import iiwa14, panda_urdf, planar2r, puma560, scara, stanford, ur5, ur5_urdf
 from ikgen import api

@@ -11,7 +11,7 @@ import numba
 import sympy
 
 import ikgen
-from conftest import ROOT, run_cli
+from tests.helpers import ROOT, run_cli
 
 
 def test_committed_generated_folder_is_up_to_date():
@@ -31,7 +31,7 @@ def test_cli_check_passes_on_the_repository():
 def _render_in_fresh_process(path, seed):
     code = ("import sys; from ikgen.api import render; "
             f"sys.stdout.write(render({path!r}, 'generated')[1])")
-    env = dict(os.environ, PYTHONHASHSEED=str(seed), PYTHONPATH=ROOT)
+    env = dict(os.environ, PYTHONHASHSEED=str(seed), PYTHONPATH=str(ROOT))
     return subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
                           check=True).stdout
 
@@ -94,7 +94,7 @@ def test_generated_module_is_marked_and_imports_no_sympy():
     code = ("import sys; from generated import ur5; import numpy as np; "
             "T = np.empty((4, 4)); ur5.fk(np.zeros(6), T); "
             "print('sympy' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=dict(os.environ, PYTHONPATH=ROOT),
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)),
                          capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,8 +14,8 @@ import ikgen
 from ikgen import cli
 from ikgen.errors import SolverInputError
 from ikgen.runtime.targets import pose
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 
 
 # -- independent references ---------------------------------------------------------------------------

@@ -5,8 +5,6 @@ from __future__ import annotations
 import concurrent.futures
 import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -15,19 +13,7 @@ import ikgen
 from ikgen import api
 from ikgen.codegen import write as write_mod
 from ikgen.errors import CodegenError, DescriptionError, StaleGeneratedError
-
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def _env(**extra):
-    env = dict(os.environ, PYTHONPATH=str(ROOT), **extra)
-    env.setdefault("IKGEN_CACHE_DIR", "/tmp/ikgen-cache-tests")
-    return env
-
-
-def run_cli(args, cwd, **env):
-    return subprocess.run([sys.executable, "-m", "ikgen", *args], cwd=cwd, env=_env(**env), capture_output=True,
-                          text=True, timeout=300)
+from tests.helpers import ROOT, run_cli
 
 
 @pytest.fixture
@@ -62,7 +48,7 @@ def test_failed_build_leaves_generated_files_identical(project, monkeypatch):
     with pytest.raises(DescriptionError, match="sinh"):
         ikgen.build(["robots/planar2r.yaml", "robots/ur5.yaml", "robots/broken.yaml"], out_dir="generated")
     assert snapshot(project / "generated") == before
-    proc = run_cli(["build", "robots/planar2r.yaml", "robots/ur5.yaml", "robots/broken.yaml"], cwd=project)
+    proc = run_cli("build", "robots/planar2r.yaml", "robots/ur5.yaml", "robots/broken.yaml", cwd=project)
     assert proc.returncode == 2 and len(proc.stderr.splitlines()) == 1, proc.stderr
     assert snapshot(project / "generated") == before
     # and the same build without the bad file does change planar2r: the check above was meaningful
@@ -132,14 +118,14 @@ def test_two_builds_at_once_leave_one_valid_file(project):
     for _ in range(2):
         target.unlink(missing_ok=True)
         with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
-            procs = list(pool.map(lambda _: run_cli(["build", "robots/planar2r.yaml", "--quiet"], cwd=project),
+            procs = list(pool.map(lambda _: run_cli("build", "robots/planar2r.yaml", "--quiet", cwd=project),
                                   range(2)))
         for proc in procs:
             assert proc.returncode == 0, proc.stderr
         assert sorted(p.name for p in (project / "generated").iterdir()) == ["planar2r.py", "ur5.py"]
         text = target.read_text()
         assert text == api.render(str(project / "robots" / "planar2r.yaml"), str(project / "generated"))[1]
-        proc = run_cli(["check", "robots/planar2r.yaml"], cwd=project)
+        proc = run_cli("check", "robots/planar2r.yaml", cwd=project)
         assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
@@ -151,12 +137,12 @@ def _hand_edit(path: Path):
 
 def test_hand_edited_module_detected_by_check(project):
     _hand_edit(project / "generated" / "planar2r.py")
-    proc = run_cli(["check"], cwd=project)
+    proc = run_cli("check", cwd=project)
     assert proc.returncode == 1, proc.stdout + proc.stderr
     assert proc.stdout.splitlines() == [
         "generated/planar2r.py: was edited by hand (body-sha256 mismatch); run: ikgen build robots/planar2r.yaml"]
     assert proc.stderr == ""
-    proc = run_cli(["check", "--rebuild"], cwd=project)
+    proc = run_cli("check", "--rebuild", cwd=project)
     assert proc.returncode == 1 and "generated/planar2r.py" in proc.stdout
 
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 import os
 import tempfile
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,8 +21,8 @@ from hypothesis import strategies as st
 from ikgen import api
 from ikgen.description.expr import evaluate
 from ikgen.runtime.lie import rotation_error
+from tests.helpers import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT_FILES = sorted((ROOT / "robots").glob("*.yaml"))
 
 

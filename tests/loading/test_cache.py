@@ -6,7 +6,7 @@ import os
 import subprocess
 import sys
 
-from conftest import ARM_YAML, ROOT
+from tests.helpers import ARM_YAML, ROOT
 
 
 PROBE = """
@@ -29,7 +29,7 @@ def _probe(project, env):
 
 
 def test_rebuilt_robot_is_picked_up_by_a_new_process(tmp_path):
-    env = dict(os.environ, PYTHONPATH=ROOT)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
     (tmp_path / "robots").mkdir()
     robot = tmp_path / "robots" / "arm.yaml"
     build = [sys.executable, "-m", "ikgen", "build", "robots/arm.yaml", "--quiet"]

@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import ARM_YAML, GENERATED, ROOT, run_cli
+from tests.helpers import ARM_YAML, GENERATED, ROOT, run_cli
 
 import ikgen
 from ikgen import compiled

@@ -12,7 +12,8 @@ import ast
 import math
 import operator
 
-from ikgen.errors import ExpressionError
+from ikgen._text import clip
+from ikgen.errors import ExpressionError, did_you_mean
 
 #: Functions an expression may call, name -> number of arguments.
 FUNCTIONS = {
@@ -120,8 +121,6 @@ def _walk(node, ctx, depth, power):
             return builder.name(node.id)
         if node.id in FUNCTIONS:
             raise ExpressionError(f"function '{node.id}' must be called, as in {node.id}(x), in {text!r}")
-        from ikgen.errors import did_you_mean
-
         raise ExpressionError(
             f"unknown name '{node.id}' in {text!r}; expected {ctx.names_hint}"
             + did_you_mean(node.id, sorted(allowed) + list(CONSTANTS))
@@ -187,7 +186,7 @@ def _snippet(node, limit=40):
         out = ast.unparse(node)
     except Exception:  # noqa: BLE001 - only for the message
         out = type(node).__name__
-    return out if len(out) <= limit else out[:limit - 3] + "..."
+    return clip(out, limit)
 
 
 class ArithmeticBuilder(Builder):
@@ -219,7 +218,6 @@ class _FloatBuilder(ArithmeticBuilder):
 
     def call(self, func, args):
         return self._FUNCS[func](*args)
-
 
 
 CONSTANT_HINT = "a number, a parameter or pi (joint variables are not allowed here)"

@@ -499,7 +499,7 @@ def test_mimic_finger_off_the_chain_is_ignored_but_refused_on_it():
 
 
 def test_oversized_file_is_refused_before_parsing(tmp_path):
-    from ikgen.description.yamlfile import MAX_FILE_BYTES
+    from ikgen.description.files import MAX_FILE_BYTES
 
     path = tmp_path / "big.urdf"
     path.write_text('<robot name="x">' + " " * MAX_FILE_BYTES + "</robot>")

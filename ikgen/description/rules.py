@@ -1,0 +1,42 @@
+"""Validation rules every robot form shares: what a name may be and how large a robot may get.
+
+Each form phrases its own messages (a YAML key and a URDF attribute are fixed differently);
+the bounds behind them live here once.
+"""
+from __future__ import annotations
+
+import keyword
+import math
+import re
+
+from ikgen.description.expr import FUNCTIONS
+
+MAX_NAME = 64             # characters in a robot, joint, parameter or task-coordinate name
+MAX_JOINTS = 64           # a serial arm; sympy's cost grows fast with the chain length
+MAX_ENTRIES = 64          # fk task coordinates, points
+MAX_LENGTH_M = 1e3        # lengths, offsets, prismatic limits in metres: more than 1 km is a unit mistake
+MAX_REVOLUTE_RANGE = 4 * math.pi   # radians; a revolute limit or range beyond this is in degrees
+ANGLE_SLACK = 1e-9        # tolerance on angle bounds, so that 4*pi itself passes
+
+IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+#: Names the generated code uses itself; a joint or parameter may not shadow them.
+RESERVED_NAMES = {"q", "math", "numba", "np", "pi", "out", "T_out", "J_out", "mu_out", "P_out"} | set(FUNCTIONS)
+#: Prefixes of the generated code's own local names.
+RESERVED_PREFIXES = ("_x", "_q", "_t")
+
+
+def is_reserved(name) -> bool:
+    """True when ``name`` is a Python keyword or a name the generated code uses itself."""
+    return keyword.iskeyword(name) or name in RESERVED_NAMES or name.startswith(RESERVED_PREFIXES)
+
+
+def name_problem(name) -> str | None:
+    """Why ``name`` cannot name a robot, joint, parameter or task coordinate (None when it can)."""
+    if len(name) > MAX_NAME:
+        return f"name is {len(name)} characters long; at most {MAX_NAME} are allowed"
+    if not IDENTIFIER.match(name) or keyword.iskeyword(name):
+        return (f"'{name}' is not a valid name; use letters, digits and _ "
+                "(not starting with a digit, not a Python keyword)")
+    if name in RESERVED_NAMES or name.startswith(RESERVED_PREFIXES):
+        return f"'{name}' is reserved for the generated code; choose another name"
+    return None

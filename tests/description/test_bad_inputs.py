@@ -1,4 +1,4 @@
-"""Bad and hostile robot files (issue 6): every one gives exactly one clean line, nothing runs.
+"""Bad and hostile robot files: every one gives exactly one clean line, nothing runs.
 
 The corpus is tests/bad_inputs/*.yaml: one small file per case whose first line is
 ``# expect: FILE:<line>: <field>: <message>`` - the exact error, with the file's own name
@@ -34,7 +34,7 @@ def _expectation(path: Path) -> str:
 
 
 def test_corpus_is_complete():
-    # the issue's list, by file name: a deleted case should fail here, not silently vanish
+    # the required cases, by file name: a deleted case should fail here, not silently vanish
     names = {p.stem for p in CASES}
     required = {"malformed_flow", "unknown_key_paramters", "missing_key_joints", "duplicate_key",
                 "mapping_expected_got_list", "number_expected_got_string", "nan_parameter", "inf_limit",
@@ -195,8 +195,8 @@ def test_marker_check_can_fail(tmp_path):
 
 
 def test_alias_bomb_is_bounded():
-    """'billion laughs' with aliases (9 levels x 9 references ~ 4e8 values) finishes - the timeout
-    is generous; before the fix it ran for minutes."""
+    """'billion laughs' with aliases (9 levels x 9 references ~ 4e8 values) finishes within a
+    generous timeout instead of expanding them."""
     proc = run_cli("build", "tests/bad_inputs/alias_bomb.yaml", "--out", "/nonexistent/never-written",
                    timeout=60)
     assert_one_line_error(proc, contains=["values once YAML aliases (*name) are expanded"])

@@ -1,4 +1,4 @@
-"""Property tests (issue 6, item 6): random YAML trees and mutated robot files only ever raise
+"""Property tests: random YAML trees and mutated robot files only ever raise
 IkgenError subclasses; the solver's outputs are finite and its `converged` flag is honest
 (checked against independent numpy FK). Example counts are modest to keep the file fast."""
 from __future__ import annotations

@@ -1,6 +1,7 @@
 """The description layer's import rules, read from the source with ``ast`` (nothing is imported):
 from ikgen a description module uses only ``ikgen.errors``, ``ikgen._text`` and
-``ikgen.description.*``, and never a private (underscore) name of another module."""
+``ikgen.description.*``, never a private (underscore) name of another module, and the layer's
+modules import one another without a cycle."""
 from __future__ import annotations
 
 import ast
@@ -58,6 +59,47 @@ def import_problems(source: str, module: str) -> list[str]:
     return problems
 
 
+def layer_imports(source: str, module: str) -> set[str]:
+    """The ikgen.description modules that ``source`` (module ``module``) imports."""
+    out = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            out |= {a.name for a in node.names if a.name.startswith("ikgen.description.")}
+        elif isinstance(node, ast.ImportFrom):
+            target = _resolve(node, module)
+            if target == "ikgen.description":
+                out |= {f"{target}.{a.name}" for a in node.names}
+            elif target.startswith("ikgen.description."):
+                out.add(target)
+    return out - {module}
+
+
+def cycle(graph: dict) -> list:
+    """One import cycle of ``graph`` ({module: imported modules}) as a list of modules, or []."""
+    state, stack = {}, []
+
+    def visit(node):
+        state[node] = "open"
+        stack.append(node)
+        for other in sorted(graph.get(node, ())):
+            if state.get(other) == "open":
+                return stack[stack.index(other):] + [other]
+            if other not in state:
+                found = visit(other)
+                if found:
+                    return found
+        stack.pop()
+        state[node] = "done"
+        return []
+
+    for node in sorted(graph):
+        if node not in state:
+            found = visit(node)
+            if found:
+                return found
+    return []
+
+
 def _modules():
     return sorted(LAYER.glob("*.py"))
 
@@ -98,3 +140,15 @@ def test_the_check_accepts_the_allowed_imports():
               "from ikgen.description.spec import RobotSpec\nfrom .rules import MAX_NAME\n"
               "expr_mod.evaluate('1')\nexpr_mod.__name__\n")
     assert import_problems(source, "ikgen.description.read") == []
+
+
+def test_layer_has_no_import_cycle():
+    graph = {_name(p): layer_imports(p.read_text(encoding="utf-8"), _name(p)) for p in _modules()}
+    assert cycle(graph) == []
+
+
+def test_the_cycle_check_finds_a_cycle():
+    graph = {"a": layer_imports("from ikgen.description import b", "a"),
+             "ikgen.description.b": layer_imports("from .c import x", "ikgen.description.b"),
+             "ikgen.description.c": layer_imports("import ikgen.description.b", "ikgen.description.c")}
+    assert cycle(graph) == ["ikgen.description.b", "ikgen.description.c", "ikgen.description.b"]

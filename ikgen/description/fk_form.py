@@ -4,20 +4,21 @@ from __future__ import annotations
 from ikgen.description.rules import MAX_ENTRIES
 from ikgen.description.safe_yaml import Located
 from ikgen.description.spec import RobotSpec
-from ikgen.description.yaml_fields import check_unique, joint, joint_list, name_and_description, parameters
+from ikgen.description.yaml_fields import (check_unique, read_joint, read_joint_list, read_name_and_description,
+                                           read_parameters)
 
 
 def fk_form(doc, root) -> RobotSpec:
     """RobotSpec (form "fk", task "vector") from the top mapping of an FK-expression file."""
     top = doc.mapping(root, "", required=("name", "joints", "fk"), optional=("parameters", "description", "points"))
-    name, description = name_and_description(doc, top)
-    values = parameters(doc, top)
-    joint_nodes = joint_list(doc, top["joints"])
-    joints = tuple(joint(doc, n, f"joints[{i}]", values)[0] for i, n in enumerate(joint_nodes))
+    name, description = read_name_and_description(doc, top)
+    values = read_parameters(doc, top)
+    joint_nodes = read_joint_list(doc, top["joints"])
+    joints = tuple(read_joint(doc, n, f"joints[{i}]", values)[0] for i, n in enumerate(joint_nodes))
     check_unique(doc, joints, joint_nodes, "joints")
-    for i, joint_ in enumerate(joints):
-        if joint_.name in values:
-            raise doc.error(f"joints[{i}].name", f"'{joint_.name}' is also a parameter name", joint_nodes[i])
+    for i, joint in enumerate(joints):
+        if joint.name in values:
+            raise doc.error(f"joints[{i}].name", f"'{joint.name}' is also a parameter name", joint_nodes[i])
     names = set(values) | {j.name for j in joints}
     fk_node = top["fk"]
     if not isinstance(fk_node.value, dict) or not fk_node.value:

@@ -49,7 +49,7 @@ class RobotDoc(Doc):
         return value.strip() if isinstance(value, str) else value
 
 
-def name_and_description(doc, top):
+def read_name_and_description(doc, top):
     """The robot's ``name`` (it names the generated module) and optional ``description``."""
     name = doc.identifier(top["name"], "name")
     if name.startswith("_"):
@@ -59,7 +59,7 @@ def name_and_description(doc, top):
     return name, description
 
 
-def parameters(doc, top):
+def read_parameters(doc, top):
     """{name: value} of the optional ``parameters`` mapping; a value may use earlier parameters."""
     values = {}
     if "parameters" not in top:
@@ -74,7 +74,7 @@ def parameters(doc, top):
     return values
 
 
-def limits(doc, node, field, joint_type, values):
+def read_limits(doc, node, field, joint_type, values):
     """(lower, upper) of a joint: metres for prismatic joints, radians otherwise."""
     items = doc.sequence(node, field, length=2)
     lower = doc.number(items[0], f"{field}[0]", values)
@@ -94,7 +94,7 @@ def limits(doc, node, field, joint_type, values):
     return lower, upper
 
 
-def joint(doc, node, field, values, extra=(), require_limits=False):
+def read_joint(doc, node, field, values, extra=(), require_limits=False):
     """A joint from a name string or a mapping; returns (Joint, fields dict)."""
     if isinstance(node.value, str):
         if require_limits:
@@ -116,7 +116,7 @@ def joint(doc, node, field, values, extra=(), require_limits=False):
                             "to give limits", fields["limits"])
         return Joint(name, "revolute", -math.pi, math.pi, True), fields
     if "limits" in fields:
-        lower, upper = limits(doc, fields["limits"], f"{field}.limits", jtype, values)
+        lower, upper = read_limits(doc, fields["limits"], f"{field}.limits", jtype, values)
         return Joint(name, jtype, lower, upper, False), fields
     if jtype == "prismatic":
         raise doc.error(f"{field}.limits", "a prismatic joint needs limits: [lower, upper] in metres", node)
@@ -124,7 +124,7 @@ def joint(doc, node, field, values, extra=(), require_limits=False):
     return Joint(name, "revolute", -math.pi, math.pi, True), fields
 
 
-def joint_list(doc, node):
+def read_joint_list(doc, node):
     """The nodes of the ``joints`` list (at least one, at most MAX_JOINTS)."""
     items = doc.sequence(node, "joints", min_len=1)
     if len(items) > MAX_JOINTS:
@@ -135,14 +135,14 @@ def joint_list(doc, node):
 def check_unique(doc, joints, nodes, field):
     """Refuse two joints of the same name."""
     seen = {}
-    for i, (joint_, node) in enumerate(zip(joints, nodes)):
-        if joint_.name in seen:
-            raise doc.error(f"{field}[{i}].name", f"duplicate joint name '{joint_.name}' "
-                            f"(also {field}[{seen[joint_.name]}])", node)
-        seen[joint_.name] = i
+    for i, (joint, node) in enumerate(zip(joints, nodes)):
+        if joint.name in seen:
+            raise doc.error(f"{field}[{i}].name", f"duplicate joint name '{joint.name}' "
+                            f"(also {field}[{seen[joint.name]}])", node)
+        seen[joint.name] = i
 
 
-def transform(doc, node, field, names, values=None):
+def read_transform(doc, node, field, names, values=None):
     """A fixed transform mapping with optional ``xyz`` and ``rpy`` lists of 3 expressions."""
     fields = doc.mapping(node, field, optional=("xyz", "rpy"))
     out = {}

@@ -141,7 +141,7 @@ class IkgenTwin(IkgenFacade):
     label = "ikgen `robot.ik` on the compiled twin (`ikgen compile`)"
 
     def __init__(self, robot, ctx):
-        from ikgen.compiled import load_twin
+        from ikgen.runtime.twin import load_twin
 
         try:  # compiles the twin into the cache first when it is missing (untimed)
             twin = load_twin(robot.module.__file__)

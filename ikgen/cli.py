@@ -199,7 +199,7 @@ def _cmd_build(args):
 def _load_compiled(args):
     """The robot on its compiled twin, with a progress line while a missing twin compiles (20-50 s)."""
     from ikgen.api import cached_module
-    from ikgen.compiled import load_twin
+    from ikgen.runtime.twin import load_twin
     from ikgen.progress import Progress
 
     path = args.file if args.file.endswith(".py") else cached_module(args.file, args.base, args.tip)
@@ -209,7 +209,7 @@ def _load_compiled(args):
 
 def _cmd_compile(args):
     from ikgen.api import cached_module
-    from ikgen.compiled import timed_compile
+    from ikgen.twin_build import timed_compile
     from ikgen.progress import Progress
 
     paths = [f if f.endswith(".py") else cached_module(f, args.base, args.tip) for f in args.files]

@@ -1,6 +1,6 @@
 """RobotSpec + KinematicModel -> the text of a generated module (pure: no I/O).
 
-The header is the one place the generated-file format lives; ``parse_header`` reads it back
+The header above the module's text is made by ikgen.generated_format, which also reads it back
 (without sympy) for ``ikgen check`` and for load-time staleness checks.
 """
 from __future__ import annotations
@@ -10,9 +10,9 @@ import re
 import string
 
 from ikgen.codegen.analytic import closed_form
-from ikgen.codegen.header import FORMAT_VERSION, body_sha256, generator_sha256, make_header
 from ikgen.codegen.kernels import plan_kernels
 from ikgen.codegen.starts import start_table
+from ikgen.generated_format import FORMAT_VERSION, make_file
 from ikgen.runtime import RUNTIME_SHA256
 from ikgen.runtime.layout import scratch_size
 from ikgen.symbolic.model import turn_periodic
@@ -34,7 +34,6 @@ FORMAT_VERSION = $format_version
 NAME = $name
 SOURCE = $source
 SOURCE_SHA256 = "$source_sha"
-GENERATOR_SHA256 = "$generator_sha"
 RUNTIME_SHA256 = "$runtime_sha"
 DESCRIPTION = $description
 DOF = $dof
@@ -196,7 +195,6 @@ def render_module(spec, model, source_label: str) -> str:
         name=repr(spec.name),
         source=repr(source_label),
         source_sha=spec.sha256(),
-        generator_sha=generator_sha256(),
         runtime_sha=RUNTIME_SHA256,
         description=repr(spec.description),
         dof=spec.dof,
@@ -238,5 +236,4 @@ def render_module(spec, model, source_label: str) -> str:
         seed="_analytic.three_parallel_seed" if form == "three_parallel" else "_analytic.no_seed",
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",
     )
-    header = make_header(source_label, spec.sha256(), generator_sha256(), RUNTIME_SHA256, body_sha256(body))
-    return header + "\n" + body
+    return make_file(body, source_label, spec.sha256(), RUNTIME_SHA256)

@@ -1,4 +1,4 @@
-"""Nothing lost (issue 6, item 5): failed builds, interrupted writes, concurrent builds and
+"""Nothing lost: failed builds, interrupted writes, concurrent builds and
 hand-edited generated modules."""
 from __future__ import annotations
 
@@ -140,7 +140,7 @@ def test_hand_edited_module_detected_by_check(project):
     proc = run_cli("check", cwd=project)
     assert proc.returncode == 1, proc.stdout + proc.stderr
     assert proc.stdout.splitlines() == [
-        "generated/planar2r.py: was edited by hand (body-sha256 mismatch); run: ikgen build robots/planar2r.yaml"]
+        "generated/planar2r.py: was edited by hand (file-sha256 mismatch); run: ikgen build robots/planar2r.yaml"]
     assert proc.stderr == ""
     proc = run_cli("check", "--rebuild", cwd=project)
     assert proc.returncode == 1 and "generated/planar2r.py" in proc.stdout

@@ -1,4 +1,4 @@
-"""Compiled twins (ikgen.compiled): the same answers as the JIT modules, a start without numba,
+"""Compiled twins (ikgen.runtime.twin, ikgen.twin_build): the same answers as the JIT modules, a start without numba,
 checked raw kernels, a rebuilt robot picked up by a new process, clean errors."""
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 from tests.helpers import ARM_YAML, GENERATED, ROOT, run_cli
 
 import ikgen
-from ikgen import compiled
+from ikgen.runtime.twin import load_twin, twin_dir
 from ikgen.errors import SolverInputError, StaleGeneratedError
 
 
@@ -49,7 +49,7 @@ def cache(tmp_path_factory):
 # generated/ur5.py (DH): the robot whose kernels, batch kernel included, other tests compile too
 @pytest.fixture(scope="module")
 def ur5_twin(cache):
-    return compiled.load_twin(os.path.join(GENERATED, "ur5.py"))
+    return load_twin(os.path.join(GENERATED, "ur5.py"))
 
 
 @pytest.fixture(scope="module")
@@ -168,7 +168,7 @@ def test_rebuilt_robot_gets_a_new_twin_in_a_new_process(cache, tmp_path):
     env = {"PYTHONPATH": ROOT}
     robot.write_text(ARM_YAML % "2.0")
     assert run_cli("build", "robots/arm.yaml", "--quiet", cwd=tmp_path).returncode == 0
-    first_dir = compiled.twin_dir(module)
+    first_dir = twin_dir(module)
     done = run_cli("compile", str(module), cwd=tmp_path)
     assert done.returncode == 0 and "compiled in" in done.stdout, done.stderr
     assert "up to date" in run_cli("compile", str(module), cwd=tmp_path).stdout
@@ -179,7 +179,7 @@ def test_rebuilt_robot_gets_a_new_twin_in_a_new_process(cache, tmp_path):
     assert first["fk0"] == [3.0, 0.0] and first["converged"] and not first["numba"]
     robot.write_text(ARM_YAML % "1.5")
     assert run_cli("build", "robots/arm.yaml", "--quiet", cwd=tmp_path).returncode == 0
-    assert compiled.twin_dir(module) != first_dir
+    assert twin_dir(module) != first_dir
     second = _probe(module, [2.0, 1.0], env)  # compiles the new twin on first use
     assert second["fk0"] == [2.5, 0.0] and second["converged"]
     x = 1.5 * np.cos(second["q"][0]) + np.cos(second["q"][0] + second["q"][1])
@@ -202,7 +202,7 @@ def test_edited_module_and_missing_compiler_are_one_line_errors(cache, tmp_path,
     clean.write_text(text)
     out = run_cli("compile", str(clean), env={"CC": "/bin/false"})
     assert out.returncode == 2 and out.stderr.count("\n") == 1 and "C compiler" in out.stderr, out.stderr
-    assert not os.path.exists(compiled.twin_dir(str(clean)))  # nothing half-written
+    assert not os.path.exists(twin_dir(str(clean)))  # nothing half-written
     monkeypatch.setenv("CC", "/bin/false")  # the API compiles in a child process: its error comes back as one line
     with pytest.raises(ikgen.IkgenError, match="C compiler") as caught:
         ikgen.load(str(clean), compiled=True)

@@ -1,0 +1,94 @@
+"""Finding and importing generated modules: the cache folder, module names, reading a generated
+file and importing it by path. No sympy and no numba here: both the JIT path (``ikgen.load``) and
+the compiled twin (``ikgen.runtime.twin``) start from these."""
+from __future__ import annotations
+
+import hashlib
+import importlib
+import importlib.util
+import os
+import sys
+
+from ikgen.errors import IkgenError, StaleGeneratedError
+from ikgen.generated_format import FormatError, Header, verify
+
+
+def cache_dir() -> str:
+    """$IKGEN_CACHE_DIR, else $XDG_CACHE_HOME/ikgen, else ~/.cache/ikgen."""
+    return os.environ.get("IKGEN_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "ikgen")
+
+
+def cache_path(name: str, *key_parts: str) -> str:
+    """Where the cache keeps the generated module of robot ``name`` under the given key."""
+    key = hashlib.sha256("|".join(key_parts).encode()).hexdigest()[:16]
+    return os.path.join(cache_dir(), f"{name}_{key}.py")
+
+
+def module_name(path) -> str:
+    """One name per file: numba's cache records the module name of code that needs a Python
+    environment (the parallel batch solver), so a file imported under two names would fail to
+    load its own cache. A file that is importable as ``<package>.<stem>`` (e.g. generated.ur5)
+    keeps that name; any other file gets a name derived from its absolute path."""
+    path = os.path.abspath(path)
+    folder, stem = os.path.split(os.path.splitext(path)[0])
+    package = os.path.basename(folder)
+    if os.path.exists(os.path.join(folder, "__init__.py")) and package.isidentifier():
+        try:
+            spec = importlib.util.find_spec(package)
+        except (ImportError, ValueError):
+            spec = None
+        if spec is not None and spec.submodule_search_locations and any(
+                os.path.abspath(loc) == folder for loc in spec.submodule_search_locations):
+            return f"{package}.{stem}"
+    return "ikgen_generated_" + hashlib.sha256(path.encode()).hexdigest()[:12] + "_" + stem
+
+
+def read_text(path) -> str:
+    """The text of a generated file (universal newlines); IkgenError when it cannot be read,
+    StaleGeneratedError when it is not UTF-8."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return fh.read()
+    except UnicodeDecodeError:
+        raise StaleGeneratedError(f"{path}: was edited by hand (not UTF-8 text); regenerate it with ikgen build") \
+            from None
+    except OSError as exc:
+        raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
+
+
+def read_generated(path) -> tuple[str, Header]:
+    """(text, header) of an intact generated module file; StaleGeneratedError when it has no ikgen
+    header, is of another format or differs anywhere from what was generated."""
+    path = os.fspath(path)
+    text = read_text(path)
+    try:
+        return text, verify(text)
+    except FormatError as exc:
+        raise StaleGeneratedError(f"{path}: {exc}; regenerate it with ikgen build") from None
+
+
+def import_generated(path):
+    """Import a generated module file, checking it first. -> module"""
+    path = os.fspath(path)
+    _, header = read_generated(path)
+    name = module_name(path)
+    module = sys.modules.get(name)
+    if module is not None and os.path.abspath(getattr(module, "__file__", "") or "") == os.path.abspath(path) \
+            and getattr(module, "IKGEN_FILE_SHA256", header.file_sha256) == header.file_sha256:
+        module.IKGEN_FILE_SHA256 = header.file_sha256
+        return module
+    if "." in name:  # importable from its package: import it the ordinary way, under that name
+        sys.modules.pop(name, None)
+        module = importlib.import_module(name)
+    else:
+        module_spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(module_spec)
+        sys.modules[name] = module
+        try:
+            module_spec.loader.exec_module(module)
+        except BaseException:
+            del sys.modules[name]
+            raise
+    module.IKGEN_FILE_SHA256 = header.file_sha256  # which file this module object was imported from
+    return module

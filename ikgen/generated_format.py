@@ -31,6 +31,7 @@ _FILE = "# file-sha256: "
 _HEADER_LINES = 7
 _FILE_LINE = 5  # the index of the file-sha256 line
 _HEX = frozenset("0123456789abcdef")
+_DAMAGED = "was edited by hand (its header was changed or moved)"
 
 
 class Header(NamedTuple):
@@ -80,28 +81,26 @@ def parse_header(text: str) -> Header:
     """The header of a generated file, read without checking the file hash; FormatError when
     the file does not start with a header of this format."""
     lines = text.split("\n", _HEADER_LINES)[:_HEADER_LINES]
+    for line in lines:
+        found = line.removeprefix("# format: ").split(" ", 1)[0]
+        if line.startswith("# format: ") and found != str(FORMAT_VERSION):  # another format version
+            raise FormatError("format", f"is in ikgen's file format {found}; this ikgen reads format "
+                                        f"{FORMAT_VERSION}")
     if len(lines) < _HEADER_LINES or lines[0] != RULE or lines[1] != _MARK or lines[6] != RULE:
-        for line in lines:
-            found = line.removeprefix("# format: ").split(" ", 1)[0]
-            if line.startswith("# format: ") and found != str(FORMAT_VERSION):  # another format version
-                raise FormatError("format", f"is in ikgen's file format {found}; this ikgen reads format "
-                                            f"{FORMAT_VERSION}")
-        if ("\n" + RULE + "\n" + _MARK + "\n") in text:
-            raise FormatError("edited", "was edited by hand (text above its header)")
+        if _MARK + "\n" in text:
+            raise FormatError("edited", _DAMAGED)
         raise FormatError("missing", "has no ikgen header (not generated, or hand-edited)")
     fields = {}
     for part in lines[4].removeprefix("# ").split(" | "):
         key, _, value = part.partition(": ")
         fields[key] = value
     label = lines[2].removeprefix(_SOURCE)
-    if fields.get("format") != str(FORMAT_VERSION):
-        raise FormatError("format", f"is in ikgen's file format {fields.get('format')}; this ikgen reads "
-                                    f"format {FORMAT_VERSION}")
     digits = lines[_FILE_LINE].removeprefix(_FILE)
-    if not (lines[2].startswith(_SOURCE) and lines[3] == _REGENERATE + label and set(fields) == {
-            "format", "source-sha256", "runtime-sha256"} and _is_hex(fields["source-sha256"])
-            and _is_hex(fields["runtime-sha256"]) and lines[_FILE_LINE].startswith(_FILE) and _is_hex(digits)):
-        raise FormatError("edited", "was edited by hand (its header is damaged)")
+    if not (lines[2].startswith(_SOURCE) and lines[3] == _REGENERATE + label and lines[4].startswith("# format: ")
+            and set(fields) == {"format", "source-sha256", "runtime-sha256"} and fields["format"] == str(FORMAT_VERSION)
+            and _is_hex(fields["source-sha256"]) and _is_hex(fields["runtime-sha256"])
+            and lines[_FILE_LINE].startswith(_FILE) and _is_hex(digits)):
+        raise FormatError("edited", _DAMAGED)
     return Header(FORMAT_VERSION, label, fields["source-sha256"], fields["runtime-sha256"], digits)
 
 

@@ -45,7 +45,7 @@ def render(path, out_dir="generated", base=None, tip=None, stage=None):
     ``stage(name)`` is told when each step starts (for progress on large robots)."""
     stage = stage or (lambda name: None)
     stage("parsing")
-    spec = read_spec(path, base=base, tip=tip)  # before importing sympy: a bad file fails in ~0.1 s
+    spec = read_spec(path, base=base, tip=tip)  # before importing sympy: a bad file fails fast
     stage("deriving FK and Jacobian (sympy)")
     from ikgen.codegen.render import render_module
     from ikgen.symbolic.model import build_model
@@ -143,8 +143,8 @@ def load(path, base=None, tip=None, compiled=False):
     Robot files are generated into a content-addressed cache ($IKGEN_CACHE_DIR, default
     ~/.cache/ikgen), so a changed robot always gets a new module and numba cache.
     compiled=True: the robot runs on the module's compiled twin (ikgen.runtime.twin), compiled into
-    the cache first if it is not there (20-50 s, once); a new process then starts without
-    importing numba (~0.15 s to its first solve)."""
+    the cache first if it is not there (once, in a child process); a process that loads it does
+    not import numba."""
     path = os.fspath(path)
     if compiled:
         if not isinstance(compiled, bool):

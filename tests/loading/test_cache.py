@@ -22,7 +22,7 @@ print(json.dumps({{"fk0": robot.fk([0.0, 0.0]).tolist(), "converged": r.converge
 
 
 def _probe(project, env):
-    code = PROBE.format(root=ROOT, module=str(project / "generated" / "arm.py"))
+    code = PROBE.format(root=str(ROOT), module=str(project / "generated" / "arm.py"))
     out = subprocess.run([sys.executable, "-c", code], cwd=project, env=env, capture_output=True, text=True,
                          check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])

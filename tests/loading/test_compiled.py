@@ -60,7 +60,7 @@ def ur5_jit():
 
 
 def _probe(path, target, env=None):
-    out = subprocess.run([sys.executable, "-c", PROBE.format(root=ROOT, path=str(path)), json.dumps(target)],
+    out = subprocess.run([sys.executable, "-c", PROBE.format(root=str(ROOT), path=str(path)), json.dumps(target)],
                          check=False, cwd=ROOT, env=dict(os.environ, **(env or {})), capture_output=True, text=True,
                          timeout=600)
     assert out.returncode == 0, out.stderr[-2000:]
@@ -165,7 +165,7 @@ def test_rebuilt_robot_gets_a_new_twin_in_a_new_process(cache, tmp_path):
     (tmp_path / "robots").mkdir()
     robot = tmp_path / "robots" / "arm.yaml"
     module = tmp_path / "generated" / "arm.py"
-    env = {"PYTHONPATH": ROOT}
+    env = {"PYTHONPATH": str(ROOT)}
     robot.write_text(ARM_YAML % "2.0")
     assert run_cli("build", "robots/arm.yaml", "--quiet", cwd=tmp_path).returncode == 0
     first_dir = twin_dir(module)

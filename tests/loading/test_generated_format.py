@@ -99,6 +99,7 @@ def test_the_runtime_hash_covers_every_module_that_imports_numba_and_not_the_twi
 def test_the_runtime_hash_is_cached_by_file_stats(tmp_path, monkeypatch):
     monkeypatch.setenv("IKGEN_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(code_hash, "_memo", {})
+    monkeypatch.setattr(code_hash, "_RACY_SECONDS", float("-inf"))  # a fresh checkout is cached too
     value = code_hash.runtime_sha256()
     [store] = (tmp_path / "code-sha256").glob("runtime-*.json")
     assert json.loads(store.read_text())["sha256"] == value

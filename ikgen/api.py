@@ -13,24 +13,9 @@ ROBOT_SUFFIXES = (".yaml", ".yml", ".urdf")
 
 def read_spec(path, base=None, tip=None):
     """Parse a robot file (YAML: FK-expression or DH form, or a URDF reference; URDF) -> RobotSpec."""
-    path = os.fspath(path)
-    suffix = os.path.splitext(path)[1].lower()
-    if suffix in (".urdf", ".xml"):
-        from ikgen.description.urdf import load_urdf
+    from ikgen.description.read import read_spec as read
 
-        return load_urdf(path, base=base, tip=tip)
-    if suffix not in (".yaml", ".yml"):
-        raise DescriptionError(path, "", f"unknown robot file type '{suffix or '(none)'}'; "
-                               "expected .yaml, .yml or .urdf")
-    if base is not None or tip is not None:
-        raise DescriptionError(path, "", "--base/--tip apply to URDF files; a YAML file names them itself")
-    from ikgen.description.yamlfile import load_yaml_robot
-
-    try:
-        from ikgen.description.urdf import yaml_urdf_reference as urdf_loader
-    except ImportError:  # pragma: no cover - URDF support is part of ikgen
-        urdf_loader = None
-    return load_yaml_robot(path, urdf_loader=urdf_loader)
+    return read(path, base=base, tip=tip)
 
 
 def _source_label(path, out_dir):

@@ -1,7 +1,7 @@
 """Shared helpers of the benchmark scripts: machine info, tables, results files.
 
 Not a benchmark itself. Importing it pins the BLAS libraries to one thread (the protocol of
-/work/shared/BENCHMARK.md: one process, BLAS threads = 1) unless the caller set them already,
+benchmarks/PROTOCOL.md: one process, BLAS threads = 1) unless the caller set them already,
 so import it before numpy.
 """
 from __future__ import annotations

@@ -11,7 +11,7 @@ seed); the same problems for every thread count. Each (size, threads) is timed w
 time.perf_counter around ik_batch (robot defaults, tol 1e-10), repeated (5 times below 10,000
 problems, 3 below 100,000, else once) and the median taken. Success is checked independently
 (ikgen's FK of the answers, 1e-9 m / 1e-9 rad, within limits) on up to 10,000 answers per size.
-Issue target, reported only: >= 500,000 UR5 solves/s on 2 cores.
+Target, reported only: >= 500,000 UR5 solves/s on 2 cores.
 Writes benchmarks/results/batch.md and batch.json (or --out DIR).
 """
 from __future__ import annotations
@@ -101,7 +101,7 @@ def main(argv=None):
     report.line()
     best2 = max((d["solves_per_s"] for d in data if d["threads"] == 2), default=None)
     if best2 is not None:
-        report.line(f"- issue target >= {TARGET_RATE:,} UR5 solves/s on 2 cores: best measured with 2 threads "
+        report.line(f"- target >= {TARGET_RATE:,} UR5 solves/s on 2 cores: best measured with 2 threads "
                     f"{best2:,.0f} solves/s ({100 * best2 / TARGET_RATE:.1f} % of the target; report only)")
     if dropped:
         report.line(f"- thread counts not available here (numba has {numba.config.NUMBA_NUM_THREADS}): {dropped}")

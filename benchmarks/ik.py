@@ -1,4 +1,4 @@
-"""IK speed and success against peer libraries, by the protocol of /work/shared/BENCHMARK.md.
+"""IK speed and success against peer libraries, by the protocol of benchmarks/PROTOCOL.md.
 
 Run from the repository root (peers come from the `bench` extra: pip install -e '.[bench]'):
 
@@ -645,7 +645,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     n = args.n
 
-    report = _common.Report("ik", "IK: ikgen against peers (protocol of BENCHMARK.md)")
+    report = _common.Report("ik", "IK: ikgen against peers (protocol of benchmarks/PROTOCOL.md)")
     t_script = time.perf_counter()
     notes = []
     tmp = tempfile.mkdtemp(prefix="ikgen-bench-ik-")
@@ -736,8 +736,8 @@ def main(argv=None):
                 "the loop at the limits: it has no projection-aware step).")
     report.line("- pytracik: the same URDF, Speed mode, eps 1e-5 (its default; TRAC-IK's own check, so the 1e-9 column "
                 "cannot pass). Its times on this machine are odd: many calls that succeed still return only after "
-                "~4 ms (UR5 with the 5 ms timeout, the Panda even with a 1 ms timeout), where BENCHMARK.md measured "
-                "medians of 250-360 µs; the row with timeout 1 ms is there to show it.")
+                "~4 ms (UR5 with the 5 ms timeout, the Panda even with a 1 ms timeout), where TRAC-IK's README reports "
+                "0.36 ms (UR5) and 0.50 ms (Panda) on average; the row with timeout 1 ms is there to show it.")
     report.line("- naive baselines: the LM loop of ikgen.runtime.loop ported to numpy (max_iter 500, 50 restarts, "
                 "tol 1e-10), with FK+J from sympy.lambdify of ikgen's model, or from central differences (h=1e-6) "
                 "of the generated FK kernel.")

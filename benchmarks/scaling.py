@@ -15,7 +15,7 @@ Per joint count, each step in its own fresh Python process:
   module.fk_jacobian many times (no Python call overhead);
 - solve time per call: median over --solves random reachable targets (FK of a uniform draw
   within limits, start another draw) of robot.ik (facade) and of the raw module.solve_into.
-Issue targets, reported only: build of a 7-joint arm <= 5 s, of a 12-joint arm <= 30 s.
+Targets, reported only: build of a 7-joint arm <= 5 s, of a 12-joint arm <= 30 s.
 --extra joint counts run after the main ones and are skipped once --budget seconds are spent.
 Writes benchmarks/results/scaling.md and scaling.json (or --out DIR).
 """
@@ -219,7 +219,7 @@ def main(argv=None):
     for n, limit in ((7, 5.0), (12, 30.0)):
         if n in by_n:
             b = by_n[n]["build_s"]
-            report.line(f"- issue target: build of a {n}-joint arm <= {limit:.0f} s: measured {b:.2f} s "
+            report.line(f"- target: build of a {n}-joint arm <= {limit:.0f} s: measured {b:.2f} s "
                         f"({'met' if b <= limit else 'NOT met'})")
     if skipped:
         report.line(f"- skipped for the time budget: {skipped} joints")

@@ -15,7 +15,7 @@ subprocess.run, and the child also reports its own stamps (imports, first solve)
   --repeats runs of `ikgen.load("generated/<module>.py", compiled=True).ik(T)`, which must not
   import numba (checked in the child).
 T is a fixed reachable pose passed on the command line (computing it with ur5.robot.fk would
-compile the fk kernel too). Issue target, reported only: warm start to first solve <= 0.3 s.
+compile the fk kernel too). Target, reported only: warm start to first solve <= 0.3 s.
 
     PYTHONPATH=. python benchmarks/startup.py --no-compiled    # skip the twin (no C compiler)
 Writes benchmarks/results/startup.md and startup.json (or --out DIR).
@@ -149,7 +149,7 @@ def main(argv=None):
     report.table(["process", "wall s", "import numpy + numba s", "import / load the module s",
                   "first ik s", "converged"], rows)
     warm = med([r["wall_s"] for r in results["warm"]])
-    report.line(f"- issue target: start to first solve with a warm cache <= {TARGET_S} s: numba JIT {warm:.3f} s "
+    report.line(f"- target: start to first solve with a warm cache <= {TARGET_S} s: numba JIT {warm:.3f} s "
                 f"({'met' if warm <= TARGET_S else 'NOT met'}; of which interpreter + `import numba` "
                 f"{med(results['import_numba']):.3f} s)")
     if results["twin"]:

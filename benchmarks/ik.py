@@ -5,15 +5,18 @@ Run from the repository root (peers come from the `bench` extra: pip install -e 
     IKGEN_CACHE_DIR=/tmp/ikgen-cache PYTHONPATH=. python benchmarks/ik.py [--n 500] [--robots ur5_urdf panda_urdf]
         [--seed 0] [--skip-peers] [--skip-baselines] [--baseline-n 100] [--out benchmarks/results]
 
-(~8 minutes with the defaults on a 2-core machine once ikgen's cache is warm; the first run
+(~15 minutes with the defaults on a 2-core machine once ikgen's cache is warm; the first run
 also generates and compiles every robot.)
 
 Per robot: N problems, target = FK of a configuration drawn uniformly within the joint limits,
 start = a second independent draw; every solver gets the same targets and starts (numpy,
-fixed seed). Success is judged by one independent check: ikgen's generated FK of the answer
+fixed seed). Every row is timed in two protocols on the same problems: tight (calls back to
+back) and interleaved (each timed call preceded by a fixed piece of unrelated work, outside the
+timed interval: see _interleave.Interleave); the table gives both and their ratio. Success is
+judged by one independent check: ikgen's generated FK of the answer
 (robot.fk(q)) against the target - position error (m) and rotation angle |log(R_t^T R)| (rad,
 ikgen.runtime.lie.rotation_error) - at the protocol's tolerance (1e-5 m / 1e-4 rad) and at
-ikgen's tight one (1e-9 / 1e-9), and the answer within the joint limits. Each single call is
+ikgen's own bar (1e-9 / 1e-9), and the answer within the joint limits. Each single call is
 timed with time.perf_counter after warm-up, failures included. Timings are never asserted.
 
 Solvers: ikgen (robot.ik facade; the raw generated entry point module.solve_into with
@@ -43,6 +46,7 @@ import numpy as np
 import ikgen
 from ikgen.progress import Progress
 from ikgen.runtime.lie import rotation_error, rotation_log_np
+from _interleave import BLOCK, Interleave, clock_overhead, time_both
 
 ROOT = _common.ROOT
 TOLS = {"1e-5": (1e-5, 1e-4), "1e-9": (1e-9, 1e-9)}
@@ -205,7 +209,7 @@ def _peer_pose(robot, ctx, k):
 
 
 class RtbLM:
-    label = "roboticstoolbox `ik_LM` tight tol=5e-13"
+    label = "roboticstoolbox `ik_LM` tol=5e-13"
     slimit = 100
 
     def __init__(self, robot, ctx):
@@ -235,7 +239,7 @@ class RtbLM:
 
 
 class RtbLMSingle(RtbLM):
-    label = "roboticstoolbox `ik_LM` tight, single start (slimit=1)"
+    label = "roboticstoolbox `ik_LM` tol=5e-13, single start (slimit=1)"
     slimit = 1
 
 
@@ -576,27 +580,47 @@ class FiniteDiffBaseline(_Baseline):
 
 
 def run_solver(cls, robot, ctx, n, quiet=False):
-    """-> (row dict) or raises Unavailable. A progress bar on a terminal (never in the timed call)."""
+    """-> {"tight": summary, "interleaved": summary, "ratio": interleaved / tight median} or raises
+    Unavailable. A progress line per block on a terminal (never in the timed call)."""
     solver = cls(robot, ctx)
     solver.ctx = dict(ctx, **ctx["warm"])  # warm-up on problems outside the measured set
     for k in range(len(ctx["warm"]["targets"])):
         solver.post(solver.call(*solver.prep(k)))
     solver.ctx = ctx
-    answers, times, iters = [], [], []
-    clock = time.perf_counter
     with Progress(f"{robot.name}: {cls.label}", enabled=not quiet) as progress:
-        for k in range(n):
-            if k % 25 == 0:
+        def prep(k):
+            if k % BLOCK == 0:
                 progress(k, n)
-            args = solver.prep(k)
-            t0 = clock()
-            raw = solver.call(*args)
-            t1 = clock()
-            q, it = solver.post(raw)
-            answers.append(q)
-            times.append(t1 - t0)
-            iters.append(it)
-    return summarise(robot, ctx["targets"][:n], answers, times, iters)
+            return solver.prep(k)
+        res = time_both(prep, solver.call, solver.post, n, ctx["interleave"])
+    out = {}
+    for mode, (times, outs) in res.items():
+        out[mode] = summarise(robot, ctx["targets"][:n], [q for q, _ in outs], times, [it for _, it in outs])
+    out["ratio"] = out["interleaved"]["median_s"] / out["tight"]["median_s"]
+    return out
+
+
+def _success(r, tol):
+    """Success % of the tight pass; both when the interleaved pass differs (time-budgeted solvers)."""
+    a, b = r["tight"][f"success_{tol}"], r["interleaved"][f"success_{tol}"]
+    return _common.fmt(a) if a == b else f"{_common.fmt(a)} / {_common.fmt(b)}"
+
+
+def solver_table(rows, n):
+    """(header, rows) of the per-robot table: both protocols side by side, ratios within each."""
+    ref = dict(rows)[IkgenFacade.label] if IkgenFacade.label in dict(rows) else rows[0][1]
+    header = ["solver", "success % (1e-5)", "success % (1e-9)", "tight median µs", "interleaved median µs",
+              "interleaved / tight", "tight p95 µs", "interleaved p95 µs", "mean iterations",
+              "tight / ikgen tight", "interleaved / ikgen interleaved"]
+    table = []
+    for label, r in rows:
+        t, i = r["tight"], r["interleaved"]
+        table.append((label + (f" (N={r['n']})" if r["n"] != n else ""), _success(r, "1e-5"), _success(r, "1e-9"),
+                      _common.fmt_us(t["median_s"]), _common.fmt_us(i["median_s"]), f"{r['ratio']:.2f}",
+                      _common.fmt_us(t["p95_s"]), _common.fmt_us(i["p95_s"]), _common.fmt(t["mean_iterations"]),
+                      f"{t['median_s'] / ref['tight']['median_s']:.2f}",
+                      f"{i['median_s'] / ref['interleaved']['median_s']:.2f}"))
+    return header, table
 
 
 def batch_throughput(robot, ctx):
@@ -653,6 +677,7 @@ def main(argv=None):
     with open(planar_urdf, "w", encoding="utf-8") as fh:
         fh.write(PLANAR2R_URDF)
     results = {}
+    interleave = Interleave(args.seed)
     if not args.no_compiled:  # compile the twins first: a 30 s compile right before a timed row slows it
         for name, path in robot_files(args.robots):  # (this shared machine runs slower for a minute after load)
             if name in PEER_ROBOTS:
@@ -666,7 +691,7 @@ def main(argv=None):
         q_target, q_start, targets = problems(robot, n, args.seed)
         wq, ws, wt = problems(robot, WARMUP, args.seed + 1000)
         ctx = {"path": str(path), "targets": targets, "starts": q_start, "q_target": q_target, "notes": notes,
-               "warm": {"targets": wt, "starts": ws, "q_target": wq}}
+               "warm": {"targets": wt, "starts": ws, "q_target": wq}, "interleave": interleave}
         solvers = [IkgenFacade, IkgenRaw]
         if name in PEER_ROBOTS and not args.skip_peers:
             urdf, base, tip = PEER_ROBOTS[name]
@@ -701,14 +726,16 @@ def main(argv=None):
             data["batch"] = batch_throughput(robot, ctx)
         except Exception as exc:  # noqa: BLE001
             data["batch"] = {"crashed": repr(exc)}
-        ref = data["solvers"][IkgenFacade.label]["median_s"]
         report.line(f"## {name} ({robot.dof} joints, task {robot.task}, N = {n})")
         report.line()
-        report.table(["solver", "success % (1e-5)", "success % (1e-9)", "median µs", "p95 µs", "mean iterations",
-                      "median / ikgen median"],
-                     [(label + (f" (N={r['n']})" if r["n"] != n else ""), _common.fmt(r["success_1e-5"]),
-                       _common.fmt(r["success_1e-9"]), _common.fmt_us(r["median_s"]), _common.fmt_us(r["p95_s"]),
-                       _common.fmt(r["mean_iterations"]), f"{r['median_s'] / ref:.2f}") for label, r in rows])
+        report.table(*solver_table(rows, n))
+        ref, rtb = dict(rows).get(IkgenFacade.label), dict(rows).get(RtbLM.label)
+        if ref is not None:
+            report.line(f"`robot.ik` interleaved / tight: {ref['ratio']:.2f}" + (
+                        f"; roboticstoolbox `ik_LM` / `robot.ik`: {rtb['tight']['median_s'] / ref['tight']['median_s']:.1f}x "
+                        f"tight, {rtb['interleaved']['median_s'] / ref['interleaved']['median_s']:.1f}x interleaved"
+                        if rtb is not None else ""))
+            report.line()
         b = data["batch"]
         if "solves_per_s" in b:
             report.line(f"`robot.ik_batch` of the same {n} problems ({b['threads']} threads): "
@@ -720,11 +747,18 @@ def main(argv=None):
         data["wall_s"] = time.perf_counter() - t_robot
         results[name] = data
     info = _common.machine_info()
+    overhead = clock_overhead(n, interleave)
     report.line("## Notes")
     report.line()
+    report.line(f"- two protocols on the same problems: tight (calls back to back) and interleaved (each timed call "
+                f"preceded by, outside the timed interval: {interleave.description}); the problems go in blocks of "
+                f"{BLOCK}, each block timed in both protocols (tight first in even blocks, interleaved first in odd "
+                f"ones); medians and 95th percentiles per call. The floor: a timed call of a Python function that "
+                f"returns at once measures {overhead[0] * 1e9:.0f} ns tight, {overhead[1] * 1e9:.0f} ns interleaved.")
     report.line("- success = independent check with ikgen's generated FK: position < 1e-5 m and rotation < 1e-4 rad "
-                "(column 1e-5), or both < 1e-9 (column 1e-9), and within the joint limits; times per single call, "
-                "failures included, after warm-up.")
+                "(column 1e-5), or both < 1e-9 (column 1e-9), and within the joint limits, from the tight pass (a "
+                "second figure: the interleaved pass differed); times per single call, failures included, after "
+                "warm-up.")
     report.line("- peers load the URDFs by path (robots/urdf/, the stripped copies of example-robot-data's files); "
                 "planar 2R peers use a 2-joint URDF written by the script (unit links about z); their FK is checked "
                 "against ikgen's before timing. pytracik is given the full pose for the planar 2R (it cannot mask "
@@ -747,6 +781,8 @@ def main(argv=None):
         report.line(line)
     report.line(f"- wall time of the script: {time.perf_counter() - t_script:.0f} s")
     report.save({"benchmark": "ik", "argv": sys.argv[1:], "n": n, "seed": args.seed, "tolerances": TOLS,
+                 "protocols": {"interleave": interleave.description, "block": BLOCK,
+                               "clock_overhead_s": {"tight": overhead[0], "interleaved": overhead[1]}},
                  "machine": info, "robots": results, "notes": notes}, args.out)
 
 

@@ -291,7 +291,7 @@ class TracIK1ms(TracIK):
     timeout = 0.001
 
 
-def _urdf_path_to(urdf, base, tip):
+def urdf_path_to(urdf, base, tip):
     """Alternating [link, joint, link, ...] from base to tip, read from the URDF."""
     parent_of = {}
     for j in ET.parse(urdf).getroot().iter("joint"):
@@ -312,7 +312,7 @@ class Ikpy:
         except Exception as exc:  # noqa: BLE001
             raise Unavailable(f"ikpy not importable: {exc!r}") from None
         self.robot, self.ctx = robot, ctx
-        path = _urdf_path_to(ctx["urdf"], ctx["base"], ctx["tip"])
+        path = urdf_path_to(ctx["urdf"], ctx["base"], ctx["tip"])
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             full = ikpy.chain.Chain.from_urdf_file(ctx["urdf"], base_elements=path)
@@ -346,6 +346,19 @@ class Ikpy:
         return np.asarray(q)[self.mask], None
 
 
+def pinocchio_chain(pin, urdf, base, tip, dof, text=None):
+    """pinocchio's model of the URDF (a file, or its text) with every joint off the base -> tip
+    path locked at neutral (e.g. the Panda's fingers); Unavailable unless it has dof joints."""
+    model = pin.buildModelFromXML(text) if text is not None else pin.buildModelFromUrdf(urdf)
+    keep = set(urdf_path_to(urdf, base, tip)[1::2])
+    lock = [model.getJointId(model.names[i]) for i in range(1, model.njoints) if model.names[i] not in keep]
+    if lock:
+        model = pin.buildReducedModel(model, lock, pin.neutral(model))
+    if model.nq != dof:
+        raise Unavailable(f"pinocchio model has nq={model.nq}, ikgen {dof}")
+    return model
+
+
 class PinocchioDLS:
     label = "pinocchio DLS loop in Python (no limits, as in the docs)"
     IT_MAX, DT, DAMP, EPS = 1000, 1.0, 1e-6, 1e-10
@@ -357,14 +370,7 @@ class PinocchioDLS:
         except Exception as exc:  # noqa: BLE001
             raise Unavailable(f"pinocchio not importable: {exc!r}") from None
         self.pin, self.robot, self.ctx = pin, robot, ctx
-        model = pin.buildModelFromUrdf(ctx["urdf"])
-        path = _urdf_path_to(ctx["urdf"], ctx["base"], ctx["tip"])
-        keep = set(path[1::2])
-        lock = [model.getJointId(model.names[i]) for i in range(1, model.njoints) if model.names[i] not in keep]
-        if lock:  # e.g. the Panda's finger joints
-            model = pin.buildReducedModel(model, lock, pin.neutral(model))
-        if model.nq != robot.dof:
-            raise Unavailable(f"pinocchio model has nq={model.nq}, ikgen {robot.dof}")
+        model = pinocchio_chain(pin, ctx["urdf"], ctx["base"], ctx["tip"], robot.dof)
         self.model, self.data = model, model.createData()
         self.fid = model.getFrameId(ctx["tip"])
         pin.framesForwardKinematics(model, self.data, pin.neutral(model))

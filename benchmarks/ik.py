@@ -20,7 +20,8 @@ ikgen's own bar (1e-9 / 1e-9), and the answer within the joint limits. Each sing
 timed with time.perf_counter after warm-up, failures included. Timings are never asserted.
 
 Solvers: ikgen (robot.ik facade; the raw generated entry point module.solve_into with
-preallocated arrays; on the peers' robots the facade over the compiled twin of `ikgen compile`,
+preallocated arrays, through numba's dispatcher and as the compiled entry point the facade
+calls; on the peers' robots the facade over the compiled twin of `ikgen compile`,
 unless --no-compiled; robot.ik_batch throughput), each peer that imports (roboticstoolbox ik_LM
 tight and single-start, pytracik, ikpy, a pinocchio damped-least-squares loop), and two
 naive baselines written here: sympy.lambdify FK + Jacobian with a numpy LM loop, and a central
@@ -155,7 +156,7 @@ class IkgenTwin(IkgenFacade):
 
 
 class IkgenRaw:
-    label = "ikgen raw `module.solve_into` (preallocated)"
+    label = "ikgen raw `module.solve_into` through numba's dispatcher (preallocated)"
 
     def __init__(self, robot, ctx):
         self.robot, self.ctx = robot, ctx
@@ -176,6 +177,21 @@ class IkgenRaw:
 
     def post(self, _):
         return self.q_out.copy(), int(self.info[1])
+
+
+class IkgenRawEntry(IkgenRaw):
+    label = "ikgen raw: compiled entry point of `module.solve_into` (no numba dispatcher)"
+
+    def __init__(self, robot, ctx):
+        super().__init__(robot, ctx)
+        dispatcher = robot.module.solve_into
+        args = (ctx["targets"][0], ctx["starts"][0], self.params, self.iparams, self.q_out, self.ws, self.hist)
+        dispatcher(*args)  # compiles or loads the signature the calls below use
+        overloads = getattr(dispatcher, "overloads", None)  # None: NUMBA_DISABLE_JIT
+        compiled = overloads.get(tuple(dispatcher.typeof_pyval(a) for a in args)) if overloads else None
+        if compiled is None:
+            raise Unavailable("solve_into has no compiled overload for these argument types")
+        self.solve_into = compiled.entry_point
 
 
 def _pose_quat(R):
@@ -698,13 +714,13 @@ def main(argv=None):
         wq, ws, wt = problems(robot, WARMUP, args.seed + 1000)
         ctx = {"path": str(path), "targets": targets, "starts": q_start, "q_target": q_target, "notes": notes,
                "warm": {"targets": wt, "starts": ws, "q_target": wq}, "interleave": interleave}
-        solvers = [IkgenFacade, IkgenRaw]
+        solvers = [IkgenFacade, IkgenRaw, IkgenRawEntry]
         if name in PEER_ROBOTS and not args.skip_peers:
             urdf, base, tip = PEER_ROBOTS[name]
             ctx.update(urdf=str(ROOT / urdf) if urdf else planar_urdf, base=base, tip=tip)
             solvers += [RtbLM, RtbLMSingle, TracIK, TracIK1ms, Ikpy, PinocchioDLS, PinocchioDLSClamp]
         if name in PEER_ROBOTS and not args.no_compiled:
-            solvers.insert(2, IkgenTwin)
+            solvers.insert(3, IkgenTwin)
         if not args.skip_baselines:
             solvers += [SympyBaseline, FiniteDiffBaseline]
         rows, data = [], {"dof": robot.dof, "task": robot.task, "n": n, "solvers": {}}

@@ -1,23 +1,27 @@
-"""IK speed and success against peer libraries, by the protocol of /work/shared/BENCHMARK.md.
+"""IK speed and success against peer libraries, by the protocol of benchmarks/PROTOCOL.md.
 
 Run from the repository root (peers come from the `bench` extra: pip install -e '.[bench]'):
 
     IKGEN_CACHE_DIR=/tmp/ikgen-cache PYTHONPATH=. python benchmarks/ik.py [--n 500] [--robots ur5_urdf panda_urdf]
         [--seed 0] [--skip-peers] [--skip-baselines] [--baseline-n 100] [--out benchmarks/results]
 
-(~8 minutes with the defaults on a 2-core machine once ikgen's cache is warm; the first run
+(~15 minutes with the defaults on a 2-core machine once ikgen's cache is warm; the first run
 also generates and compiles every robot.)
 
 Per robot: N problems, target = FK of a configuration drawn uniformly within the joint limits,
 start = a second independent draw; every solver gets the same targets and starts (numpy,
-fixed seed). Success is judged by one independent check: ikgen's generated FK of the answer
+fixed seed). Every row is timed in two protocols on the same problems: tight (calls back to
+back) and interleaved (each timed call preceded by a fixed piece of unrelated work, outside the
+timed interval: see _interleave.Interleave); the table gives both and their ratio. Success is
+judged by one independent check: ikgen's generated FK of the answer
 (robot.fk(q)) against the target - position error (m) and rotation angle |log(R_t^T R)| (rad,
 ikgen.runtime.lie.rotation_error) - at the protocol's tolerance (1e-5 m / 1e-4 rad) and at
-ikgen's tight one (1e-9 / 1e-9), and the answer within the joint limits. Each single call is
+ikgen's own bar (1e-9 / 1e-9), and the answer within the joint limits. Each single call is
 timed with time.perf_counter after warm-up, failures included. Timings are never asserted.
 
 Solvers: ikgen (robot.ik facade; the raw generated entry point module.solve_into with
-preallocated arrays; on the peers' robots the facade over the compiled twin of `ikgen compile`,
+preallocated arrays, through numba's dispatcher and as the compiled entry point the facade
+calls; on the peers' robots the facade over the compiled twin of `ikgen compile`,
 unless --no-compiled; robot.ik_batch throughput), each peer that imports (roboticstoolbox ik_LM
 tight and single-start, pytracik, ikpy, a pinocchio damped-least-squares loop), and two
 naive baselines written here: sympy.lambdify FK + Jacobian with a numpy LM loop, and a central
@@ -43,6 +47,7 @@ import numpy as np
 import ikgen
 from ikgen.progress import Progress
 from ikgen.runtime.lie import rotation_error, rotation_log_np
+from _interleave import BLOCK, Interleave, clock_overhead, time_both
 
 ROOT = _common.ROOT
 TOLS = {"1e-5": (1e-5, 1e-4), "1e-9": (1e-9, 1e-9)}
@@ -151,7 +156,7 @@ class IkgenTwin(IkgenFacade):
 
 
 class IkgenRaw:
-    label = "ikgen raw `module.solve_into` (preallocated)"
+    label = "ikgen raw `module.solve_into` through numba's dispatcher (preallocated)"
 
     def __init__(self, robot, ctx):
         self.robot, self.ctx = robot, ctx
@@ -172,6 +177,21 @@ class IkgenRaw:
 
     def post(self, _):
         return self.q_out.copy(), int(self.info[1])
+
+
+class IkgenRawEntry(IkgenRaw):
+    label = "ikgen raw: compiled entry point of `module.solve_into` (no numba dispatcher)"
+
+    def __init__(self, robot, ctx):
+        super().__init__(robot, ctx)
+        dispatcher = robot.module.solve_into
+        args = (ctx["targets"][0], ctx["starts"][0], self.params, self.iparams, self.q_out, self.ws, self.hist)
+        dispatcher(*args)  # compiles or loads the signature the calls below use
+        overloads = getattr(dispatcher, "overloads", None)  # None: NUMBA_DISABLE_JIT
+        compiled = overloads.get(tuple(dispatcher.typeof_pyval(a) for a in args)) if overloads else None
+        if compiled is None:
+            raise Unavailable("solve_into has no compiled overload for these argument types")
+        self.solve_into = compiled.entry_point
 
 
 def _pose_quat(R):
@@ -205,7 +225,7 @@ def _peer_pose(robot, ctx, k):
 
 
 class RtbLM:
-    label = "roboticstoolbox `ik_LM` tight tol=5e-13"
+    label = "roboticstoolbox `ik_LM` tol=5e-13"
     slimit = 100
 
     def __init__(self, robot, ctx):
@@ -235,7 +255,7 @@ class RtbLM:
 
 
 class RtbLMSingle(RtbLM):
-    label = "roboticstoolbox `ik_LM` tight, single start (slimit=1)"
+    label = "roboticstoolbox `ik_LM` tol=5e-13, single start (slimit=1)"
     slimit = 1
 
 
@@ -287,7 +307,7 @@ class TracIK1ms(TracIK):
     timeout = 0.001
 
 
-def _urdf_path_to(urdf, base, tip):
+def urdf_path_to(urdf, base, tip):
     """Alternating [link, joint, link, ...] from base to tip, read from the URDF."""
     parent_of = {}
     for j in ET.parse(urdf).getroot().iter("joint"):
@@ -308,7 +328,7 @@ class Ikpy:
         except Exception as exc:  # noqa: BLE001
             raise Unavailable(f"ikpy not importable: {exc!r}") from None
         self.robot, self.ctx = robot, ctx
-        path = _urdf_path_to(ctx["urdf"], ctx["base"], ctx["tip"])
+        path = urdf_path_to(ctx["urdf"], ctx["base"], ctx["tip"])
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             full = ikpy.chain.Chain.from_urdf_file(ctx["urdf"], base_elements=path)
@@ -342,6 +362,19 @@ class Ikpy:
         return np.asarray(q)[self.mask], None
 
 
+def pinocchio_chain(pin, urdf, base, tip, dof, text=None):
+    """pinocchio's model of the URDF (a file, or its text) with every joint off the base -> tip
+    path locked at neutral (e.g. the Panda's fingers); Unavailable unless it has dof joints."""
+    model = pin.buildModelFromXML(text) if text is not None else pin.buildModelFromUrdf(urdf)
+    keep = set(urdf_path_to(urdf, base, tip)[1::2])
+    lock = [model.getJointId(model.names[i]) for i in range(1, model.njoints) if model.names[i] not in keep]
+    if lock:
+        model = pin.buildReducedModel(model, lock, pin.neutral(model))
+    if model.nq != dof:
+        raise Unavailable(f"pinocchio model has nq={model.nq}, ikgen {dof}")
+    return model
+
+
 class PinocchioDLS:
     label = "pinocchio DLS loop in Python (no limits, as in the docs)"
     IT_MAX, DT, DAMP, EPS = 1000, 1.0, 1e-6, 1e-10
@@ -353,14 +386,7 @@ class PinocchioDLS:
         except Exception as exc:  # noqa: BLE001
             raise Unavailable(f"pinocchio not importable: {exc!r}") from None
         self.pin, self.robot, self.ctx = pin, robot, ctx
-        model = pin.buildModelFromUrdf(ctx["urdf"])
-        path = _urdf_path_to(ctx["urdf"], ctx["base"], ctx["tip"])
-        keep = set(path[1::2])
-        lock = [model.getJointId(model.names[i]) for i in range(1, model.njoints) if model.names[i] not in keep]
-        if lock:  # e.g. the Panda's finger joints
-            model = pin.buildReducedModel(model, lock, pin.neutral(model))
-        if model.nq != robot.dof:
-            raise Unavailable(f"pinocchio model has nq={model.nq}, ikgen {robot.dof}")
+        model = pinocchio_chain(pin, ctx["urdf"], ctx["base"], ctx["tip"], robot.dof)
         self.model, self.data = model, model.createData()
         self.fid = model.getFrameId(ctx["tip"])
         pin.framesForwardKinematics(model, self.data, pin.neutral(model))
@@ -576,27 +602,47 @@ class FiniteDiffBaseline(_Baseline):
 
 
 def run_solver(cls, robot, ctx, n, quiet=False):
-    """-> (row dict) or raises Unavailable. A progress bar on a terminal (never in the timed call)."""
+    """-> {"tight": summary, "interleaved": summary, "ratio": interleaved / tight median} or raises
+    Unavailable. A progress line per block on a terminal (never in the timed call)."""
     solver = cls(robot, ctx)
     solver.ctx = dict(ctx, **ctx["warm"])  # warm-up on problems outside the measured set
     for k in range(len(ctx["warm"]["targets"])):
         solver.post(solver.call(*solver.prep(k)))
     solver.ctx = ctx
-    answers, times, iters = [], [], []
-    clock = time.perf_counter
     with Progress(f"{robot.name}: {cls.label}", enabled=not quiet) as progress:
-        for k in range(n):
-            if k % 25 == 0:
+        def prep(k):
+            if k % BLOCK == 0:
                 progress(k, n)
-            args = solver.prep(k)
-            t0 = clock()
-            raw = solver.call(*args)
-            t1 = clock()
-            q, it = solver.post(raw)
-            answers.append(q)
-            times.append(t1 - t0)
-            iters.append(it)
-    return summarise(robot, ctx["targets"][:n], answers, times, iters)
+            return solver.prep(k)
+        res = time_both(prep, solver.call, solver.post, n, ctx["interleave"])
+    out = {}
+    for mode, (times, outs) in res.items():
+        out[mode] = summarise(robot, ctx["targets"][:n], [q for q, _ in outs], times, [it for _, it in outs])
+    out["ratio"] = out["interleaved"]["median_s"] / out["tight"]["median_s"]
+    return out
+
+
+def _success(r, tol):
+    """Success % of the tight pass; both when the interleaved pass differs (time-budgeted solvers)."""
+    a, b = r["tight"][f"success_{tol}"], r["interleaved"][f"success_{tol}"]
+    return _common.fmt(a) if a == b else f"{_common.fmt(a)} / {_common.fmt(b)}"
+
+
+def solver_table(rows, n):
+    """(header, rows) of the per-robot table: both protocols side by side, ratios within each."""
+    ref = dict(rows)[IkgenFacade.label] if IkgenFacade.label in dict(rows) else rows[0][1]
+    header = ["solver", "success % (1e-5)", "success % (1e-9)", "tight median µs", "interleaved median µs",
+              "interleaved / tight", "tight p95 µs", "interleaved p95 µs", "mean iterations",
+              "tight / ikgen tight", "interleaved / ikgen interleaved"]
+    table = []
+    for label, r in rows:
+        t, i = r["tight"], r["interleaved"]
+        table.append((label + (f" (N={r['n']})" if r["n"] != n else ""), _success(r, "1e-5"), _success(r, "1e-9"),
+                      _common.fmt_us(t["median_s"]), _common.fmt_us(i["median_s"]), f"{r['ratio']:.2f}",
+                      _common.fmt_us(t["p95_s"]), _common.fmt_us(i["p95_s"]), _common.fmt(t["mean_iterations"]),
+                      f"{t['median_s'] / ref['tight']['median_s']:.2f}",
+                      f"{i['median_s'] / ref['interleaved']['median_s']:.2f}"))
+    return header, table
 
 
 def batch_throughput(robot, ctx):
@@ -645,7 +691,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     n = args.n
 
-    report = _common.Report("ik", "IK: ikgen against peers (protocol of BENCHMARK.md)")
+    report = _common.Report("ik", "IK: ikgen against peers (protocol of benchmarks/PROTOCOL.md)")
     t_script = time.perf_counter()
     notes = []
     tmp = tempfile.mkdtemp(prefix="ikgen-bench-ik-")
@@ -653,6 +699,7 @@ def main(argv=None):
     with open(planar_urdf, "w", encoding="utf-8") as fh:
         fh.write(PLANAR2R_URDF)
     results = {}
+    interleave = Interleave(args.seed)
     if not args.no_compiled:  # compile the twins first: a 30 s compile right before a timed row slows it
         for name, path in robot_files(args.robots):  # (this shared machine runs slower for a minute after load)
             if name in PEER_ROBOTS:
@@ -666,14 +713,14 @@ def main(argv=None):
         q_target, q_start, targets = problems(robot, n, args.seed)
         wq, ws, wt = problems(robot, WARMUP, args.seed + 1000)
         ctx = {"path": str(path), "targets": targets, "starts": q_start, "q_target": q_target, "notes": notes,
-               "warm": {"targets": wt, "starts": ws, "q_target": wq}}
-        solvers = [IkgenFacade, IkgenRaw]
+               "warm": {"targets": wt, "starts": ws, "q_target": wq}, "interleave": interleave}
+        solvers = [IkgenFacade, IkgenRaw, IkgenRawEntry]
         if name in PEER_ROBOTS and not args.skip_peers:
             urdf, base, tip = PEER_ROBOTS[name]
             ctx.update(urdf=str(ROOT / urdf) if urdf else planar_urdf, base=base, tip=tip)
             solvers += [RtbLM, RtbLMSingle, TracIK, TracIK1ms, Ikpy, PinocchioDLS, PinocchioDLSClamp]
         if name in PEER_ROBOTS and not args.no_compiled:
-            solvers.insert(2, IkgenTwin)
+            solvers.insert(3, IkgenTwin)
         if not args.skip_baselines:
             solvers += [SympyBaseline, FiniteDiffBaseline]
         rows, data = [], {"dof": robot.dof, "task": robot.task, "n": n, "solvers": {}}
@@ -701,14 +748,16 @@ def main(argv=None):
             data["batch"] = batch_throughput(robot, ctx)
         except Exception as exc:  # noqa: BLE001
             data["batch"] = {"crashed": repr(exc)}
-        ref = data["solvers"][IkgenFacade.label]["median_s"]
         report.line(f"## {name} ({robot.dof} joints, task {robot.task}, N = {n})")
         report.line()
-        report.table(["solver", "success % (1e-5)", "success % (1e-9)", "median µs", "p95 µs", "mean iterations",
-                      "median / ikgen median"],
-                     [(label + (f" (N={r['n']})" if r["n"] != n else ""), _common.fmt(r["success_1e-5"]),
-                       _common.fmt(r["success_1e-9"]), _common.fmt_us(r["median_s"]), _common.fmt_us(r["p95_s"]),
-                       _common.fmt(r["mean_iterations"]), f"{r['median_s'] / ref:.2f}") for label, r in rows])
+        report.table(*solver_table(rows, n))
+        ref, rtb = dict(rows).get(IkgenFacade.label), dict(rows).get(RtbLM.label)
+        if ref is not None:
+            report.line(f"`robot.ik` interleaved / tight: {ref['ratio']:.2f}" + (
+                        f"; roboticstoolbox `ik_LM` / `robot.ik`: {rtb['tight']['median_s'] / ref['tight']['median_s']:.1f}x "
+                        f"tight, {rtb['interleaved']['median_s'] / ref['interleaved']['median_s']:.1f}x interleaved"
+                        if rtb is not None else ""))
+            report.line()
         b = data["batch"]
         if "solves_per_s" in b:
             report.line(f"`robot.ik_batch` of the same {n} problems ({b['threads']} threads): "
@@ -720,11 +769,18 @@ def main(argv=None):
         data["wall_s"] = time.perf_counter() - t_robot
         results[name] = data
     info = _common.machine_info()
+    overhead = clock_overhead(n, interleave)
     report.line("## Notes")
     report.line()
+    report.line(f"- two protocols on the same problems: tight (calls back to back) and interleaved (each timed call "
+                f"preceded by, outside the timed interval: {interleave.description}); the problems go in blocks of "
+                f"{BLOCK}, each block timed in both protocols (tight first in even blocks, interleaved first in odd "
+                f"ones); medians and 95th percentiles per call. The floor: a timed call of a Python function that "
+                f"returns at once measures {overhead[0] * 1e9:.0f} ns tight, {overhead[1] * 1e9:.0f} ns interleaved.")
     report.line("- success = independent check with ikgen's generated FK: position < 1e-5 m and rotation < 1e-4 rad "
-                "(column 1e-5), or both < 1e-9 (column 1e-9), and within the joint limits; times per single call, "
-                "failures included, after warm-up.")
+                "(column 1e-5), or both < 1e-9 (column 1e-9), and within the joint limits, from the tight pass (a "
+                "second figure: the interleaved pass differed); times per single call, failures included, after "
+                "warm-up.")
     report.line("- peers load the URDFs by path (robots/urdf/, the stripped copies of example-robot-data's files); "
                 "planar 2R peers use a 2-joint URDF written by the script (unit links about z); their FK is checked "
                 "against ikgen's before timing. pytracik is given the full pose for the planar 2R (it cannot mask "
@@ -736,8 +792,8 @@ def main(argv=None):
                 "the loop at the limits: it has no projection-aware step).")
     report.line("- pytracik: the same URDF, Speed mode, eps 1e-5 (its default; TRAC-IK's own check, so the 1e-9 column "
                 "cannot pass). Its times on this machine are odd: many calls that succeed still return only after "
-                "~4 ms (UR5 with the 5 ms timeout, the Panda even with a 1 ms timeout), where BENCHMARK.md measured "
-                "medians of 250-360 µs; the row with timeout 1 ms is there to show it.")
+                "~4 ms (UR5 with the 5 ms timeout, the Panda even with a 1 ms timeout), where TRAC-IK's README reports "
+                "0.36 ms (UR5) and 0.50 ms (Panda) on average; the row with timeout 1 ms is there to show it.")
     report.line("- naive baselines: the LM loop of ikgen.runtime.loop ported to numpy (max_iter 500, 50 restarts, "
                 "tol 1e-10), with FK+J from sympy.lambdify of ikgen's model, or from central differences (h=1e-6) "
                 "of the generated FK kernel.")
@@ -747,6 +803,8 @@ def main(argv=None):
         report.line(line)
     report.line(f"- wall time of the script: {time.perf_counter() - t_script:.0f} s")
     report.save({"benchmark": "ik", "argv": sys.argv[1:], "n": n, "seed": args.seed, "tolerances": TOLS,
+                 "protocols": {"interleave": interleave.description, "block": BLOCK,
+                               "clock_overhead_s": {"tight": overhead[0], "interleaved": overhead[1]}},
                  "machine": info, "robots": results, "notes": notes}, args.out)
 
 

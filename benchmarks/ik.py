@@ -155,9 +155,9 @@ class IkgenRaw:
 
     def __init__(self, robot, ctx):
         self.robot, self.ctx = robot, ctx
-        self.params, self.iparams = robot._options("dls", 1e-10, None, None, 0, "base", 0.1, 3.0, 50, None)
+        # the arrays robot.ik passes for the default options (params[4:]: a position-only mask)
+        _, self.params, self.iparams = robot.prepare(ctx["targets"][0])
         self.params = self.params.copy()
-        self.params[4:] = robot._target(ctx["targets"][0], None)[1]  # the task weights (a position-only mask)
         self.q_out = np.empty(robot.dof)
         self.ws = np.empty(robot.module.WORKSPACE_SIZE)  # ws[:8] receives the info vector
         self.info = self.ws[:8]

@@ -97,7 +97,7 @@ qt = rng.uniform(robot.lower, robot.upper, size=(count, n))
 starts = rng.uniform(robot.lower, robot.upper, size=(count, n))
 targets = [robot.fk(q) for q in qt]
 from ikgen.runtime.lie import rotation_error
-params, iparams = robot._options("dls", 1e-10, None, None, 0, "base", 0.1, 3.0, 50, None)
+params, iparams = robot.packed_options()
 q_out = np.empty(n); ws = np.empty(module.WORKSPACE_SIZE); hist = np.empty((0, n + 1))
 facade, raw, ok, iters = [], [], 0, []
 clock = time.perf_counter

@@ -49,7 +49,7 @@ def test_reused_work_space_gives_the_same_answers_as_a_fresh_one(ur5, rng):
 def test_raw_entry_point_refuses_arrays_of_the_wrong_size(ur5):
     """solve_into indexes without bounds checks, so it checks every size once, up front."""
     m = ur5.module
-    params, iparams = ur5._options("dls", 1e-10, None, None, 0, "base", 0.1, 3.0, 50, None, False)
+    params, iparams = ur5.packed_options()
     T, q0, q_out = np.eye(4), np.zeros(6), np.empty(6)
     ws, hist = np.empty(m.WORKSPACE_SIZE), np.empty((0, 7))
     m.solve_into(T, q0, params, iparams, q_out, ws, hist)  # the right sizes run

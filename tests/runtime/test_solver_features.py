@@ -192,7 +192,7 @@ def test_ik_calls_the_compiled_entry_point_after_its_first_solve_and_still_takes
     """After the first solve the facade skips numba's dispatcher; inputs of other types, layouts
     or flags still take the validating path (converted) and give the same answer."""
     from generated import ur5_urdf
-    from ikgen.runtime.solver import Robot
+    from ikgen.runtime.robot import Robot
 
     robot = Robot(ur5_urdf)
     assert robot._solve_into == robot._first_solve_into
@@ -208,10 +208,12 @@ def test_ik_calls_the_compiled_entry_point_after_its_first_solve_and_still_takes
 
 
 def test_ik_result_fields_and_their_checks():
-    from ikgen.runtime.solver import IKResult
+    """IKResult.from_fields builds a result from named values and refuses a status that
+    contradicts the converged flag."""
+    from ikgen.runtime.results import IKResult
 
-    r = IKResult(np.zeros(2), True, "converged", 3, 0, 1e-12, 1e-12, 0.0)
+    r = IKResult.from_fields(np.zeros(2), True, "converged", 3, 0, 1e-12, 1e-12, 0.0)
     assert (r.converged, r.status, r.iterations, r.restarts, r.error) == (True, "converged", 3, 0, 1e-12)
     assert "converged=True" in repr(r) and r.to_dict()["iterations"] == 3
     with pytest.raises(ValueError):
-        IKResult(np.zeros(2), True, "stalled", 3, 0, 1.0, 1.0, 0.0)
+        IKResult.from_fields(np.zeros(2), True, "stalled", 3, 0, 1.0, 1.0, 0.0)

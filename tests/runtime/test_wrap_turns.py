@@ -61,7 +61,7 @@ def test_a_solution_a_turn_past_the_limit_is_reached_without_a_restart():
     T = robot.fk(result.q)
     assert np.abs(T - target).max() < 1e-9
     # the same start as ik_path's warm pass sees it (no table, clamped): it cannot get there
-    params, iparams = robot._options("dls", 1e-10, None, 0, 0, "base", 0.1, 3.0, 50, None)
+    params, iparams = robot.packed_options(max_restarts=0)
     iparams = iparams.copy()
     iparams[6] = 0
     q_out = np.empty(6)

@@ -1,0 +1,125 @@
+"""Checks and conversions of what a solve is given: targets, starts q0, joint values, weights.
+
+One implementation serves a single problem and a batch (``batch=True`` / ``count``): the
+messages name the argument as the caller wrote it ("target" or "targets", "q0") and say what
+was expected, one line each (:class:`~ikgen.errors.SolverInputError`).
+
+The robot-specific checks (finiteness, proper poses, limits) are the jitted ones the robot's
+module carries (``robot.checks``), so a compiled twin runs them without numba.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ikgen._text import short_repr
+from ikgen.errors import SolverInputError
+
+
+def _complex(value) -> bool:
+    """True for complex input (np.asarray(..., float64) would silently drop the imaginary part)."""
+    try:
+        return bool(np.iscomplexobj(value))
+    except (TypeError, ValueError):  # ragged lists: the float conversion reports them
+        return False
+
+
+def as_float_array(value, what: str, all_finite) -> np.ndarray:
+    """value as a float64 array, every entry finite (``all_finite`` checks a 1-D array)."""
+    if type(value) is np.ndarray and value.dtype == np.float64:
+        arr = value  # the common case in control loops: no conversion, no copy
+    else:
+        if isinstance(value, (str, bytes, dict)) or _complex(value):
+            raise SolverInputError(f"{what}: expected real numbers, found {short_repr(value)}")
+        try:
+            arr = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            raise SolverInputError(f"{what}: expected numbers, found {short_repr(value)}") from None
+    if not all_finite(arr.ravel()):  # ravel: C-contiguous (a compiled twin reads it unchecked)
+        raise SolverInputError(f"{what}: every entry must be finite, found {short_repr(arr.tolist())}")
+    return arr
+
+
+def joint_values(robot, q, what: str = "q") -> np.ndarray:
+    """(n,) C-contiguous joint values."""
+    arr = as_float_array(q, what, robot.checks.all_finite)
+    if arr.shape != (robot.dof,):
+        raise SolverInputError(f"{what}: expected {robot.dof} joint values {robot.joint_names}, "
+                               f"found shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def target_array(robot, target, batch: bool = False):
+    """(target array, mask): the checked target(s) and None, or for a position-only target of a
+    pose robot the (4, 4) pose(s) with that position and the (m,) mask that frees the rotation.
+
+    Single: (m,), or for pose robots a (4, 4) T_base_tool or a (3,) position. Batch: (N, m),
+    (N, 4, 4) or (N, 3)."""
+    what = "targets" if batch else "target"
+    arr = np.ascontiguousarray(as_float_array(target, what, robot.checks.all_finite))
+    item = arr.shape[1:] if batch else arr.shape  # the shape of one problem
+    has_items = arr.ndim >= 1 or not batch
+    mask = None
+    if robot.task == "pose":
+        if has_items and item == (3,):  # position only: rotation does not count
+            poses = np.zeros(arr.shape[:-1] + (4, 4))
+            poses[...] = np.eye(4)
+            poses[..., :3, 3] = arr
+            arr = poses
+            mask = np.ones(robot.task_dim)
+            mask[3:] = 0.0
+        elif not (has_items and item == (4, 4)):
+            raise SolverInputError("targets: expected (N, 4, 4) poses or (N, 3) positions, found shape "
+                                   f"{arr.shape}" if batch else
+                                   f"target: expected a 4x4 pose T_base_tool or a position (3,), "
+                                   f"found shape {arr.shape}")
+        elif not robot.checks.poses_ok(arr.reshape(-1, 4, 4)):
+            raise SolverInputError("targets: a rotation part is not orthonormal with det +1 "
+                                   "(or a last row is not [0, 0, 0, 1])" if batch else
+                                   "target: the rotation part is not orthonormal with det +1 "
+                                   "(or the last row is not [0, 0, 0, 1])")
+    elif not (has_items and item == (robot.task_dim,)):
+        m = robot.task_dim
+        raise SolverInputError(f"targets: expected (N, {m}) values {robot.task_names}, found shape {arr.shape}"
+                               if batch else
+                               f"target: expected {m} values {robot.task_names}, found shape {arr.shape}")
+    return arr, mask
+
+
+def task_weights(robot, weights, mask=None) -> np.ndarray:
+    """(m,) weights of the loop: ``weights`` (None: all ones) times ``mask`` (None: all ones),
+    each non-negative, at least one positive."""
+    m = robot.task_dim
+    w = np.ones(m) if mask is None else mask
+    if weights is None:
+        return w  # all ones, or position-only: valid by construction
+    wa = np.asarray(weights, dtype=np.float64)
+    if wa.shape != (m,) or np.any(wa < 0):
+        raise SolverInputError(f"weights: expected {m} non-negative values {robot.task_names}, "
+                               f"found {short_repr(wa.tolist())}")
+    w = w * wa
+    if not np.any(w > 0):
+        raise SolverInputError("weights: at least one task component must have a positive weight")
+    return w
+
+
+def start_array(robot, q0, count: int | None = None) -> np.ndarray:
+    """The start(s), within the limits: (n,) for one problem (count None), else (count, n) from
+    q0 given as (n,) (shared) or (count, n). None: mid-limits (robot.default_q0), a copy."""
+    n = robot.dof
+    if q0 is None:
+        return robot.default_q0.copy() if count is None else np.tile(robot.default_q0, (count, 1))
+    if count is None:
+        arr = joint_values(robot, q0, "q0")
+    else:
+        arr = as_float_array(q0, "q0", robot.checks.all_finite)
+        if arr.shape == (n,):
+            arr = np.tile(arr, (count, 1))
+        if arr.shape != (count, n):
+            raise SolverInputError(f"q0: expected ({n},) or ({count}, {n}) joint values, found shape {arr.shape}")
+        arr = np.ascontiguousarray(arr)
+    rows = arr.reshape(-1, n)
+    k, i = divmod(robot.checks.first_outside(rows, robot.lower, robot.upper, robot.continuous), n)
+    if k >= 0:
+        raise SolverInputError(f"q0: {robot.joint_names[i]} = {rows[k, i]:.6g} is outside its limits "
+                               f"[{robot.lower[i]:.6g}, {robot.upper[i]:.6g}]")
+    return arr

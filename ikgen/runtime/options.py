@@ -1,0 +1,197 @@
+"""IKOptions: the settings of a solve, validated once and packed into the loop's arrays.
+
+Every solve method (``Robot.ik``, ``ik_batch``, ``ik_path``, ``ik_all``) and the CLI take one
+``IKOptions``; keyword arguments are a shorthand for ``IKOptions.replace``. The object is frozen
+and hashable, so a robot memoises its packed arrays by it: a control loop that solves with the
+same options every time validates and packs them once. The defaults live here and nowhere else.
+
+Plain Python and numpy (no numba): a robot on a compiled twin starts without it.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import numbers
+
+import numpy as np
+
+from ikgen._text import clip, short_repr
+from ikgen.errors import SolverInputError, did_you_mean
+from ikgen.runtime import codes
+from ikgen.runtime.inputs import as_float_array
+
+METHODS = {"newton": codes.NEWTON, "dls": codes.DLS}
+FRAMES = {"base": 0, "tool": 1}
+MAX_ITER = 10_000_000        # iteration budgets beyond this are a typo (and overflow int64 if huge)
+MAX_HISTORY_ROWS = 1_000_000  # history=True allocates max_iter + max_restarts + 1 rows up front
+DEFAULT_MAX_ITER = {"newton": 100, "dls": 5000}
+DEFAULT_MAX_RESTARTS = {"newton": 0, "dls": 500}
+
+
+def is_real(value) -> bool:
+    """A real number that is not a bool (True is not a tolerance)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def is_int(value) -> bool:
+    """An integer that is not a bool."""
+    return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
+
+
+def _numpy_all_finite(values) -> bool:
+    return bool(np.isfinite(values).all())
+
+
+def _frozen(value):
+    """A nested list of floats as nested tuples (hashable; np.asarray gives the shape back)."""
+    return tuple(_frozen(v) for v in value) if isinstance(value, list) else value
+
+
+@dataclasses.dataclass(frozen=True, slots=True, kw_only=True)
+class IKOptions:
+    """How to solve fk(q) = target. Every field is validated when the object is made.
+
+    method: "dls" (damped least squares) or "newton" (the lecture: q += J^-1 dmu).
+    tol: on every |dmu_i| (vector tasks) or on the position (m) and rotation (rad) error norms
+    (pose tasks). max_iter: total iterations over all starts (None: newton 100, dls 5000).
+    max_restarts: restarts after a failed start (None: newton 0, dls 500): the start table's next
+    nearest rows, then random draws within limits, reproducible through seed (a 64-bit integer).
+    weights: None or (m,) non-negative per-component weights, 0 masks a component (stored as a
+    tuple of floats; the length is checked against the robot's task when packed for it).
+    frame: "base" or "tool", the frame of the pose error (and of the weights).
+    DLS tuning: damping is lambda0 in lambda = lambda0 * mu * |W e|^2 / 2 (mu doubles while the
+    error grows); step_max caps each joint's move per iteration (rad or m); attempt_iter is the
+    iterations one start may take before a restart.
+    timeout: None or a wall-time budget in seconds for the restarts (None: iterations only).
+    start_table (dls): start from the nearest entry of the module's table of precomputed
+    configurations (START_Q) when its pose is nearer the target than q0's, and restart from the
+    next nearest before random draws; False: the first start is always q0. Either way an iterate
+    that passes a limit of a joint whose limits span a full turn (module.WRAPS) moves a turn back
+    inside rather than stopping at the limit: the same pose, within the limits.
+    closed_form (dls, full-pose targets): arms with a closed-form IK (module.CLOSED_FORM, e.g. the
+    UR family) start from its exact answer nearest q0 within the limits; False: numeric starts only.
+    history: keep every iterate (``IKResult.history``)."""
+
+    method: str = "dls"
+    tol: float = 1e-10
+    max_iter: int | None = None
+    max_restarts: int | None = None
+    seed: int = 0
+    weights: tuple | None = None
+    frame: str = "base"
+    damping: float = 0.1
+    step_max: float = 3.0
+    attempt_iter: int = 50
+    timeout: float | None = None
+    start_table: bool = True
+    closed_form: bool = True
+    history: bool = False
+    _hash: int = dataclasses.field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        method, frame = self.method, self.frame
+        if not isinstance(method, str) or method not in METHODS:
+            raise SolverInputError(f"method: {short_repr(method)} is not one of: {', '.join(METHODS)}"
+                                   + (did_you_mean(method, METHODS) if isinstance(method, str) else ""))
+        if not isinstance(frame, str) or frame not in FRAMES:
+            raise SolverInputError(f"frame: {short_repr(frame)} is not one of: {', '.join(FRAMES)}")
+        for name in ("tol", "damping", "step_max"):
+            value = getattr(self, name)
+            if not (is_real(value) and math.isfinite(value) and value > 0):
+                raise SolverInputError(f"{name}: expected a positive finite number, found {short_repr(value)}")
+        timeout = self.timeout
+        if timeout is not None and not (is_real(timeout) and math.isfinite(timeout) and timeout > 0):
+            raise SolverInputError(f"timeout: expected a positive number of seconds or None, "
+                                   f"found {short_repr(timeout)}")
+        max_iter, max_restarts = self.resolved_max_iter, self.resolved_max_restarts
+        for name, value in (("max_iter", max_iter), ("max_restarts", max_restarts),
+                            ("attempt_iter", self.attempt_iter)):
+            if not is_int(value) or not 0 <= value <= MAX_ITER:
+                raise SolverInputError(f"{name}: expected an integer from 0 to {MAX_ITER}, found {short_repr(value)}")
+        if not is_int(self.seed) or not -2**63 <= self.seed < 2**63:
+            raise SolverInputError(f"seed: expected an integer (64-bit), found {short_repr(self.seed)}")
+        for name in ("start_table", "closed_form"):
+            value = getattr(self, name)
+            if not isinstance(value, (bool, np.bool_)):
+                raise SolverInputError(f"{name}: expected True or False, found {short_repr(value)}")
+        history = bool(self.history)
+        if history and max_iter + max_restarts + 1 > MAX_HISTORY_ROWS:
+            raise SolverInputError(f"history: max_iter + max_restarts is {max_iter + max_restarts}; at most "
+                                   f"{MAX_HISTORY_ROWS - 1} with history=True (lower max_iter)")
+        weights = self.weights
+        if weights is not None:
+            weights = _frozen(as_float_array(weights, "weights", _numpy_all_finite).tolist())
+        set_field = object.__setattr__  # frozen: the normalised values are written once, here
+        set_field(self, "history", history)
+        set_field(self, "weights", weights)
+        set_field(self, "_hash", hash(self._values()))
+
+    def _values(self) -> tuple:
+        return tuple(getattr(self, name) for name in OPTION_NAMES)
+
+    def __hash__(self):
+        return self._hash  # computed once: the hash is what a robot's memo looks up on every solve
+
+    def __reduce__(self):  # the cached hash is per process (str hashes are salted): rebuild it
+        return (_from_dict, (self.as_dict(),))
+
+    @property
+    def resolved_max_iter(self) -> int:
+        """max_iter, or the method's default when it is None."""
+        return DEFAULT_MAX_ITER.get(self.method, 0) if self.max_iter is None else self.max_iter
+
+    @property
+    def resolved_max_restarts(self) -> int:
+        """max_restarts, or the method's default when it is None."""
+        return DEFAULT_MAX_RESTARTS.get(self.method, 0) if self.max_restarts is None else self.max_restarts
+
+    def as_dict(self) -> dict:
+        """The fields as keyword arguments (``IKOptions(**o.as_dict()) == o``)."""
+        return {name: getattr(self, name) for name in OPTION_NAMES}
+
+    def replace(self, **changes) -> IKOptions:
+        """A validated copy with ``changes`` applied; an unknown name is refused with a suggestion."""
+        for name in changes:
+            if name not in OPTION_NAMES:
+                raise unknown_option(name, "IKOptions")
+        return dataclasses.replace(self, **changes)
+
+    def to_arrays(self, task_dim: int) -> tuple[np.ndarray, np.ndarray]:
+        """(params, iparams) for the jitted loop (see ikgen.runtime.loop): params = [tol, damping,
+        step_max, timeout or 0, unit task weights (task_dim)]; iparams = [method, max_iter,
+        max_restarts, seed, frame, attempt_iter, aid bits]. The weights are unit here: the robot
+        writes its checked weights into params[4:] (``Robot.packed_options``)."""
+        params = np.concatenate([[self.tol, self.damping, self.step_max, self.timeout or 0.0], np.ones(task_dim)])
+        iparams = np.array([METHODS[self.method], self.resolved_max_iter, self.resolved_max_restarts, self.seed,
+                            FRAMES[self.frame], self.attempt_iter,
+                            codes.AID_WRAP_TURNS | (codes.AID_START_TABLE if self.start_table else 0)
+                            | (codes.AID_CLOSED_FORM if self.closed_form else 0)],
+                           dtype=np.int64)
+        return params, iparams
+
+
+OPTION_NAMES = tuple(f.name for f in dataclasses.fields(IKOptions) if f.init)
+DEFAULT_OPTIONS = IKOptions()
+
+
+def _from_dict(values: dict) -> IKOptions:
+    return IKOptions(**values)
+
+
+def unknown_option(name: str, caller: str, accepted=OPTION_NAMES) -> SolverInputError:
+    """The error for a keyword that ``caller`` does not take: one line, with the nearest name."""
+    return SolverInputError(f"{clip(name)}: not an option of {caller}{did_you_mean(name, accepted)}; "
+                            f"options: {', '.join(accepted)}")
+
+
+def merged(options, changes: dict, caller: str, accepted=OPTION_NAMES) -> IKOptions:
+    """``options`` (None: the defaults) with the keyword shorthand ``changes`` applied, checking
+    that ``caller`` takes each keyword."""
+    if options is None:
+        options = DEFAULT_OPTIONS
+    elif not isinstance(options, IKOptions):
+        raise SolverInputError(f"options: expected an IKOptions, found {short_repr(options)}")
+    for name in changes:
+        if name not in accepted:
+            raise unknown_option(name, caller, accepted)
+    return dataclasses.replace(options, **changes) if changes else options

@@ -1,0 +1,139 @@
+"""What a solve returns: IKResult (one problem), BatchResult (N problems), PathResult (a path).
+
+Not converging is a result (``converged`` False, with the closest q found and its error), never
+an exception. The loop reports each problem as an info vector: [status code, iterations,
+restarts, error, position_error, orientation_error, history rows, spare].
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ikgen.runtime import codes
+
+STATUS_NAMES = codes.STATUS_NAMES
+_CONVERGED = float(codes.CONVERGED)  # the info vector's status, as the float ik reads it back
+_STATUS_BY_CODE = {float(code): name for code, name in enumerate(codes.STATUS_NAMES)}
+
+
+class IKResult:
+    """One IK answer.
+
+    q: (n,) joint values (rad or m). converged: the final FK matches the target within tol
+    (every |error component| < tol for vector tasks; position and rotation error norms < tol for
+    pose tasks) and q is within the joint limits. error: that measure at q (m or rad);
+    position_error / orientation_error: its parts for pose tasks. status: one of
+    converged, max_iter, singular, stalled, out_of_limits, nonfinite, timeout. iterations,
+    restarts: what the solve took. history: (k, n) iterates and history_error: (k,) their
+    errors, when requested (else None).
+
+    The fields other than q and the history are read from the loop's info list when asked for:
+    a control loop reads one or two of them, and converting all of them up front would be a
+    noticeable part of a solve. ``IKResult.from_fields`` builds one from named values."""
+
+    __slots__ = ("q", "_info", "history", "history_error")
+
+    def __init__(self, q, info, history=None, history_error=None):
+        """q: (n,); info: the loop's info vector as a list (see the module docstring)."""
+        self.q = q
+        self._info = info
+        self.history = history
+        self.history_error = history_error
+
+    @classmethod
+    def from_fields(cls, q, converged, status, iterations, restarts, error, position_error, orientation_error,
+                    history=None, history_error=None) -> IKResult:
+        """An IKResult from its fields; status must be one of STATUS_NAMES and agree with converged."""
+        if status not in codes.STATUS_NAMES or bool(converged) != (status == "converged"):
+            raise ValueError(f"IKResult: status {status!r} with converged={converged!r}")
+        info = [float(codes.STATUS_NAMES.index(status)), iterations, restarts, error, position_error,
+                orientation_error]
+        return cls(q, info, history, history_error)
+
+    @property
+    def converged(self) -> bool:
+        return self._info[0] == _CONVERGED
+
+    @property
+    def status(self) -> str:
+        return _STATUS_BY_CODE[self._info[0]]
+
+    @property
+    def iterations(self) -> int:
+        return int(self._info[1])
+
+    @property
+    def restarts(self) -> int:
+        return int(self._info[2])
+
+    @property
+    def error(self) -> float:
+        return self._info[3]
+
+    @property
+    def position_error(self) -> float:
+        return self._info[4]
+
+    @property
+    def orientation_error(self) -> float:
+        return self._info[5]
+
+    def __repr__(self):
+        return (f"IKResult(q={self.q!r}, converged={self.converged}, status={self.status!r}, "
+                f"iterations={self.iterations}, restarts={self.restarts}, error={self.error!r}, "
+                f"position_error={self.position_error!r}, orientation_error={self.orientation_error!r})")
+
+    def to_dict(self) -> dict:
+        """The fields as JSON-ready Python values (history included when present)."""
+        out = {"q": [float(v) for v in self.q], "converged": bool(self.converged), "status": self.status,
+               "iterations": int(self.iterations), "restarts": int(self.restarts), "error": float(self.error),
+               "position_error": float(self.position_error), "orientation_error": float(self.orientation_error)}
+        if self.history is not None:
+            out["history"] = self.history.tolist()
+            out["history_error"] = self.history_error.tolist()
+        return out
+
+
+@dataclass
+class BatchResult:
+    """Answers to N problems. q: (N, n) joint values; status: (N,) int64 status codes (indices
+    into STATUS_NAMES; ``status_names`` spells them); iterations, restarts: (N,) int64;
+    error, position_error, orientation_error: (N,) float64 (as in IKResult)."""
+
+    q: np.ndarray
+    status: np.ndarray
+    iterations: np.ndarray
+    restarts: np.ndarray
+    error: np.ndarray
+    position_error: np.ndarray
+    orientation_error: np.ndarray
+
+    @classmethod
+    def from_info(cls, q, info, **extra):
+        """The result of the loop's (N, n) answers and (N, 8) info rows (extra: further fields)."""
+        return cls(q=q, status=info[:, 0].astype(np.int64), iterations=info[:, 1].astype(np.int64),
+                   restarts=info[:, 2].astype(np.int64), error=info[:, 3].copy(),
+                   position_error=info[:, 4].copy(), orientation_error=info[:, 5].copy(), **extra)
+
+    @property
+    def converged(self) -> np.ndarray:
+        """(N,) bool."""
+        return self.status == codes.CONVERGED
+
+    @property
+    def status_names(self) -> list:
+        return [codes.STATUS_NAMES[s] for s in self.status]
+
+
+@dataclass
+class PathResult(BatchResult):
+    """A solved trajectory: the BatchResult fields plus ``jumps``, the indices of the steps where
+    continuity could not be kept (see :meth:`Robot.ik_path`)."""
+
+    jumps: list = field(default_factory=list)
+
+    @property
+    def continuous(self) -> bool:
+        """No jumps and every step converged."""
+        return not self.jumps and bool(self.converged.all())

@@ -1,0 +1,379 @@
+"""Robot: the Python facade over a generated module (or its compiled twin).
+
+fk, jacobian and points evaluate the module's kernels; ik, ik_batch, ik_path and ik_all check
+their inputs (``inputs``), take their settings as one ``IKOptions`` (``options``; keyword
+arguments are a shorthand) and make one jitted call per problem. Bad requests raise
+:class:`~ikgen.errors.SolverInputError`; not converging is a result (``results``).
+
+This module does not import numba: a robot backed by a compiled twin (``ikgen.compiled``)
+starts without it. The jitted checks come from the robot's module (``_CHECKS`` of a twin, or
+the ones of ``ikgen.runtime.lie``).
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+
+from ikgen._text import short_repr
+from ikgen.errors import SolverInputError
+from ikgen.runtime import codes
+from ikgen.runtime.inputs import joint_values, start_array, target_array, task_weights
+from ikgen.runtime.options import DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, is_int, is_real, merged
+from ikgen.runtime.results import BatchResult, IKResult, PathResult
+
+Checks = namedtuple("Checks", "all_finite poses_ok first_outside")
+_F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
+_INVALID = float(codes.INVALID)
+_CONVERGED = float(codes.CONVERGED)
+# what each many-problem method takes of the options as keywords (the others do not apply there)
+_BATCH_OPTIONS = tuple(name for name in OPTION_NAMES if name not in ("timeout", "history"))
+_ALL_OPTIONS = ("tol", "weights", "frame", "seed", "max_iter")
+_MEMO_SIZE = 1024
+
+
+def module_checks(module) -> Checks:
+    """The jitted input checks of a robot's module: a compiled twin carries its own
+    (``_CHECKS``); a generated module uses those of ikgen.runtime.lie (numba is imported by the
+    module already)."""
+    checks = getattr(module, "_CHECKS", None)
+    if checks is None:
+        from ikgen.runtime import lie
+
+        checks = (lie.all_finite, lie.poses_ok, lie.first_outside)
+    return Checks(*checks)
+
+
+def _without_timeout(options: IKOptions) -> IKOptions:
+    """options for a method that solves many problems: no time budget, no history."""
+    return options.replace(timeout=None, history=False) if options.timeout is not None or options.history else options
+
+
+class Robot:
+    """A robot backed by a generated module (``ikgen.load`` or ``generated.<name>.robot``).
+
+    Attributes: name, dof, joint_names, lower/upper (n,) limits, continuous (n,) bool,
+    task ("vector", "pose" or "position"), task_names, task_dim, module, checks (the module's
+    jitted input checks), default_q0 (n,) the start when none is given."""
+
+    def __init__(self, module):
+        self.module = module
+        self.name = module.NAME
+        self.dof = module.DOF
+        self.joint_names = tuple(module.JOINT_NAMES)
+        self.lower = np.array(module.Q_LOWER, dtype=np.float64)
+        self.upper = np.array(module.Q_UPPER, dtype=np.float64)
+        self.continuous = np.array(module.CONTINUOUS, dtype=np.bool_)
+        self.task = module.TASK
+        self.task_names = tuple(module.TASK_NAMES)
+        self.task_dim = module.TASK_DIM
+        self.source = module.SOURCE
+        self.checks = module_checks(module)
+        # mid-limits, 0 for continuous joints (TRAC-IK's seed); only read
+        self.default_q0 = np.where(self.continuous, 0.0, 0.5 * (self.lower + self.upper))
+        self._fk_shape = (4, 4) if self.task == "pose" else (self.task_dim,)
+        self._q_shape = (self.dof,)
+        # a compiled twin's unchecked entry points: the facade passes them only arrays of the right
+        # dtype, layout and shape
+        self._kernels = getattr(module, "_UNCHECKED", module)
+        # bound once (ik looks it up at control-loop rates); a jitted module's compiled entry point
+        # replaces it after the first solve (_first_solve_into)
+        self._solve_into = self._first_solve_into if self._kernels is module else self._kernels.solve_into
+        self._ws = np.empty(module.WORKSPACE_SIZE)  # the loop's work space, reused by every solve
+        self._info = self._ws[:8]  # the loop writes its info vector here
+        self._no_history = np.empty((0, self.dof + 1))  # zero rows: nothing is ever written
+        # options (or (options, keyword items)) -> (params, iparams, history): per robot, as params
+        # carry this robot's checked task weights
+        self._packed = {}
+        self._default = self._pack(DEFAULT_OPTIONS)
+
+    def __repr__(self):
+        return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
+
+    def _first_solve_into(self, *args):
+        """The first solve goes through numba's dispatcher (which compiles solve_into or loads it
+        from the cache); later ones call the compiled entry point of that signature directly,
+        skipping the dispatcher's type resolution of 7 arrays. The facade passes only arrays of
+        the types of that signature (float64 / int64, C-contiguous), which is what made the
+        dispatcher pick it."""
+        dispatcher = self.module.solve_into
+        dispatcher(*args)
+        overloads = getattr(dispatcher, "overloads", None)  # None: NUMBA_DISABLE_JIT, a plain function
+        if overloads is not None:
+            signature = tuple(dispatcher.typeof_pyval(a) for a in args)
+            compiled = overloads.get(signature)
+            if compiled is not None:
+                self._solve_into = compiled.entry_point
+                return
+        self._solve_into = dispatcher
+
+    # -- kinematics ------------------------------------------------------------------------------
+    def fk(self, q) -> np.ndarray:
+        """Task value at q: T_base_tool (4, 4) for pose robots, mu (m,) otherwise."""
+        out = np.empty(self._fk_shape)
+        self._kernels.fk(joint_values(self, q), out)
+        return out
+
+    def jacobian(self, q) -> np.ndarray:
+        """(m, n) Jacobian: d(mu)/dq, or the geometric Jacobian in the base frame [v; omega]."""
+        out = np.empty((self.task_dim, self.dof))
+        self._kernels.jacobian(joint_values(self, q), out)
+        return out
+
+    def points(self, q) -> np.ndarray:
+        """(k, d) positions of the drawable points (joint origins, tool) at q."""
+        out = np.empty(self.module.POINTS_SHAPE)
+        self._kernels.points(joint_values(self, q), out)
+        return out
+
+    def within_limits(self, q) -> bool:
+        q = np.asarray(q, dtype=float)
+        return bool(np.all(self.continuous | ((q >= self.lower) & (q <= self.upper))))
+
+    def random_q(self, rng) -> np.ndarray:
+        """A configuration drawn uniformly within the limits (continuous joints in [-pi, pi))."""
+        return rng.uniform(self.lower, self.upper)
+
+    # -- options -----------------------------------------------------------------------------------
+    def _pack(self, options: IKOptions):
+        """(params, iparams, history) of options for this robot, memoised by the options."""
+        try:
+            return self._packed[options]
+        except KeyError:
+            pass
+        params, iparams = options.to_arrays(self.task_dim)
+        if options.weights is not None:
+            params[4:] = task_weights(self, options.weights)
+        return self._remember(options, (params, iparams, options.history))
+
+    def _remember(self, key, value):
+        if len(self._packed) >= _MEMO_SIZE:
+            self._packed.clear()
+        try:
+            self._packed[key] = value
+        except TypeError:  # a keyword value that cannot be hashed (e.g. weights as a list)
+            pass
+        return value
+
+    def _packed_for(self, options, changes, caller="ik"):
+        """The memoised (params, iparams, history) of ``options`` with keyword ``changes``."""
+        if not changes:
+            if options is None:
+                return self._default
+            key = options
+        else:
+            key = (options, tuple(changes.items()))
+        try:
+            return self._packed[key]
+        except (KeyError, TypeError):
+            return self._remember(key, self._pack(merged(options, changes, caller)))
+
+    def packed_options(self, options: IKOptions | None = None, **changes) -> tuple[np.ndarray, np.ndarray]:
+        """(params, iparams): the loop's arrays for these options, as ``ik`` passes them to
+        ``module.solve_into`` (params[4:] holds the task weights). They are the memoised arrays
+        themselves: copy them before changing an entry."""
+        params, iparams, _ = self._packed_for(options, changes, "packed_options")
+        return params, iparams
+
+    def prepare(self, target, options: IKOptions | None = None, **changes):
+        """(target, params, iparams): the arrays ``ik`` passes to ``module.solve_into`` for this
+        target (any accepted form) and these options; params[4:] holds the task weights (with the
+        mask of a position-only target). Possibly the memoised arrays: copy before changing them."""
+        params, iparams, _ = self._packed_for(options, changes, "prepare")
+        target_arr, params = self._with_target(params, target)
+        return target_arr, params, iparams
+
+    def _with_target(self, params, target, batch=False):
+        """(target array, params) for a target in any form: checked, converted, and params with
+        the mask of a position-only target applied (a copy then; the memoised one is kept)."""
+        target_arr, mask = target_array(self, target, batch)
+        if mask is None:
+            return target_arr, params
+        w = task_weights(self, None if np.all(params[4:] == 1.0) else params[4:], mask)
+        params = params.copy()
+        params[4:] = w
+        return target_arr, params
+
+    # -- inverse kinematics ------------------------------------------------------------------------
+    def ik(self, target, q0=None, *, options: IKOptions | None = None, **changes) -> IKResult:
+        """Solve fk(q) = target.
+
+        target: (m,) for vector tasks; for pose robots a (4, 4) T_base_tool or a (3,) position.
+        q0: (n,) start (default: mid-limits, 0 for continuous joints). options: an
+        :class:`~ikgen.runtime.options.IKOptions` (default: ``IKOptions()``); keyword arguments
+        are its fields (``ik(T, tol=1e-9)`` is ``ik(T, options=IKOptions(tol=1e-9))``) and
+        override those of ``options`` when both are given."""
+        if not changes and options is None:
+            params, iparams, history = self._default
+        else:
+            try:  # the memo inline: this line runs at control-loop rates
+                params, iparams, history = self._packed[(options, tuple(changes.items())) if changes else options]
+            except (KeyError, TypeError):
+                params, iparams, history = self._packed_for(options, changes)
+        # Fast path for control loops: C-contiguous float64 arrays of the right shape go straight to
+        # the jitted call, which checks finiteness, the rotation and the limits itself (status
+        # invalid_input); only then is the Python validation run, to say what was wrong.
+        if (type(target) is np.ndarray and target.dtype is _F64 and target.shape == self._fk_shape
+                and target.flags.c_contiguous):
+            target_arr = target
+        else:
+            target_arr, params = self._with_target(params, target)
+        if q0 is None:
+            q0_arr = self.default_q0
+        elif (type(q0) is np.ndarray and q0.dtype is _F64 and q0.shape == self._q_shape
+              and q0.flags.c_contiguous):
+            q0_arr = q0
+        else:
+            q0_arr = start_array(self, q0)
+        q_out = np.empty(self.dof)
+        hist = np.empty((int(iparams[1] + iparams[2] + 1), self.dof + 1)) if history else self._no_history
+        ws = self._ws  # reused: the jitted call holds the GIL, so no two solves share it at once
+        self._solve_into(target_arr, q0_arr, params, iparams, q_out, ws, hist)
+        info = self._info.tolist()
+        if info[0] == _INVALID:
+            target_array(self, target)
+            start_array(self, q0)
+            raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
+        if history:
+            k = int(info[6])
+            return IKResult(q_out, info, hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())
+        return IKResult(q_out, info)
+
+    def ik_batch(self, targets, q0=None, *, threads=None, progress=None, options: IKOptions | None = None,
+                 **changes) -> BatchResult:
+        """Solve many independent problems in parallel over the machine's cores (numba prange).
+
+        targets: (N, 4, 4) or (N, 3) for pose robots, (N, m) otherwise; q0: None, (n,) or (N, n).
+        Problem i seeds its restarts with seed + i, so answers are identical for any thread count.
+        threads: numba threads to use (default: all). progress: optional callable(done, total),
+        e.g. ``ikgen.progress.Progress("ik")``; the batch then runs in chunks of 4096 problems.
+        options / keywords as for :meth:`ik`, except timeout and history (not used here)."""
+        params, iparams, _ = self._pack(_without_timeout(merged(options, changes, "ik_batch", _BATCH_OPTIONS)))
+        target_arr, params = self._with_target(params, targets, batch=True)
+        count = target_arr.shape[0]
+        q0_arr = start_array(self, q0, count)
+        q_out = np.empty((count, self.dof))
+        info = np.empty((count, 8))
+        if count:
+            import numba  # the batch solver is numba's parallel code, also for a compiled twin
+
+            previous = numba.get_num_threads()
+            if threads is not None:
+                if not is_int(threads) or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+                    raise SolverInputError(f"threads: expected an integer from 1 to "
+                                           f"{numba.config.NUMBA_NUM_THREADS}, found {short_repr(threads)}")
+                numba.set_num_threads(threads)
+            try:
+                step = 4096 if progress else count
+                for start in range(0, count, step):
+                    if progress:
+                        progress(start, count)
+                    stop = min(start + step, count)
+                    chunk = iparams.copy()
+                    chunk[3] = iparams[3] + start  # problem i still seeds with seed + i
+                    self.module.solve_batch_into(target_arr[start:stop], q0_arr[start:stop], params, chunk,
+                                                 q_out[start:stop], info[start:stop])
+                if progress:
+                    progress(count, count)
+            finally:
+                numba.set_num_threads(previous)
+        return BatchResult.from_info(q_out, info)
+
+    def ik_path(self, targets, q0, max_step=0.5, *, options: IKOptions | None = None, **changes) -> PathResult:
+        """Solve a sequence of targets, warm-starting each from the previous answer so that the
+        solutions stay on one branch (no elbow flips) and joint motion stays continuous.
+
+        targets: as for :meth:`ik_batch`; q0: (n,) the configuration the path starts from.
+        A step is reported in ``PathResult.jumps`` when it could not be solved from the previous
+        answer (a restart was needed), or when a joint moves by more than ``max_step`` (rad or m).
+        Continuous joints are unwrapped, so their values never jump by 2 pi. options / keywords as
+        for :meth:`ik`, except timeout and history (not used here); the warm first try of each
+        step uses neither the start table nor its restarts."""
+        if not (is_real(max_step) and max_step > 0):
+            raise SolverInputError(f"max_step: expected a positive number, found {short_repr(max_step)}")
+        params, iparams, _ = self._pack(_without_timeout(merged(options, changes, "ik_path", _BATCH_OPTIONS)))
+        target_arr, params = self._with_target(params, targets, batch=True)
+        previous = start_array(self, q0)
+        count = target_arr.shape[0]
+        q_out = np.empty((count, self.dof))
+        info = np.empty((count, 8))
+        iparams = iparams.copy()
+        seed = int(iparams[3])
+        warm = iparams.copy()
+        warm[2] = 0  # first try: from the previous answer only (not from the start table)
+        warm[6] = 0  # no start table, and clamped at the limits: a turn back would be a jump
+        hist = self._no_history
+        ws = self._ws
+        jumps = []
+        for k in range(count):
+            self._solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
+            restarted = self._info[0] != _CONVERGED
+            if restarted:
+                iparams[3] = seed + k
+                self._solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
+            info[k] = self._info
+            # continuous joints: the representative nearest the previous value
+            delta = np.where(self.continuous, (q_out[k] - previous + np.pi) % (2 * np.pi) - np.pi,
+                             q_out[k] - previous)
+            q_out[k] = previous + delta
+            if restarted or np.max(np.abs(delta)) > max_step:
+                jumps.append(k)
+            previous = q_out[k].copy()
+        return PathResult.from_info(q_out, info, jumps=jumps)
+
+    def ik_all(self, target, attempts=64, *, distinct_tol=1e-6, options: IKOptions | None = None,
+               **changes) -> list:
+        """The distinct solutions found from ``attempts`` random starts within the limits, each
+        verified by FK and within limits, sorted by their joint values. The starts run one after
+        another in one jitted call each, so ik_all needs no parallel kernel (a compiled twin runs
+        it without numba).
+
+        Of the options it takes tol, weights, frame, seed (of the starts) and max_iter (per start;
+        None: 100); each start is one DLS attempt (no restarts, no start table, damping 0.1,
+        step_max 3.0). Revolute joints are compared modulo 2 pi (q and q + 2 pi are one
+        configuration of the arm); two solutions are distinct when some joint differs by more
+        than ``distinct_tol``."""
+        if not is_int(attempts) or not 1 <= attempts <= 100_000:
+            raise SolverInputError(f"attempts: expected an integer from 1 to 100000, found {short_repr(attempts)}")
+        given = merged(options, changes, "ik_all", _ALL_OPTIONS)
+        each = IKOptions(method="dls", tol=given.tol, max_iter=100 if given.max_iter is None else given.max_iter,
+                         max_restarts=0, seed=given.seed, weights=given.weights, frame=given.frame, damping=0.1,
+                         step_max=3.0, attempt_iter=50, start_table=False)  # one start each, never the table
+        params, iparams, _ = self._pack(each)
+        target_arr, params = self._with_target(params, target)
+        w = params[4:]  # with the mask of a position-only target
+        rng = np.random.default_rng(given.seed)
+        starts = np.array([self.random_q(rng) for _ in range(attempts)])
+        q_out = np.empty((attempts, self.dof))
+        info = np.empty((attempts, 8))
+        for i in range(attempts):
+            self._solve_into(target_arr, starts[i], params, iparams, q_out[i], self._ws, self._no_history)
+            info[i] = self._info
+        batch = BatchResult.from_info(q_out, info)
+        found = []
+        revolute = np.array([t == "revolute" for t in self.module.JOINT_TYPES])
+        tol = given.tol
+        for i in np.flatnonzero(batch.converged):
+            q = batch.q[i]
+            if not self.within_limits(q) or not self._verify(q, target_arr, w, tol):
+                continue
+            if any(np.all(np.abs(np.where(revolute, (q - other.q + np.pi) % (2 * np.pi) - np.pi, q - other.q))
+                          <= max(distinct_tol, 10 * tol)) for other in found):
+                continue
+            found.append(IKResult.from_fields(
+                q=q.copy(), converged=True, status="converged", iterations=int(batch.iterations[i]), restarts=0,
+                error=float(batch.error[i]), position_error=float(batch.position_error[i]),
+                orientation_error=float(batch.orientation_error[i])))
+        found.sort(key=lambda r: tuple(np.round(r.q, 9)))
+        return found
+
+    def _verify(self, q, target, weights, tol):
+        """Independent check of an answer: FK at q against the target, in numpy."""
+        from ikgen.runtime.lie import rotation_error
+
+        value = self.fk(q)
+        if self.task == "pose":
+            pos_ok = weights[:3].max() == 0 or np.linalg.norm((target[:3, 3] - value[:3, 3])[weights[:3] > 0]) < tol
+            rot_ok = weights[3:].max() == 0 or rotation_error(target[:3, :3], value[:3, :3]) < tol
+            return bool(pos_ok and rot_ok)
+        return bool(np.all(np.abs(target - value)[weights > 0] < tol))

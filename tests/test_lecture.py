@@ -99,8 +99,10 @@ def test_newton_history_is_the_sequence_of_lecture_iterates(planar2r):
     assert errors[-1] < 10 * errors[-2] ** 2
 
 
-def test_cli_solves_the_lecture_example_as_json():
-    proc = run_cli("solve", "robots/planar2r.yaml", "--target", "1", "1", "--guess", "1.0472", "1.0472",
+def test_cli_solves_the_lecture_example_as_json(planar2r):
+    """The CLI takes the lecture's guess as written on the slide (pi/3) and gives the Python
+    API's answer from q0 = (pi/3, pi/3), bit for bit."""
+    proc = run_cli("solve", "robots/planar2r.yaml", "--target", "1", "1", "--guess", "pi/3", "pi/3",
                    "--method", "newton", "--json")
     assert proc.returncode == 0, proc.stderr
     data = json.loads(proc.stdout)
@@ -108,3 +110,4 @@ def test_cli_solves_the_lecture_example_as_json():
     assert data["converged"] is True and data["status"] == "converged"
     assert np.all(np.abs(fk_by_hand(data["q"]) - [1, 1]) < 1e-10)
     assert any(same_angles(data["q"], sol, 1e-8) for sol in closed_form(1.0, 1.0))
+    assert data["q"] == planar2r.ik([1.0, 1.0], q0=(PI / 3, PI / 3), method="newton").q.tolist()

@@ -1,0 +1,37 @@
+"""What the commands share: number arguments in the robot-file expression grammar and the URDF
+chain flags."""
+from __future__ import annotations
+
+import argparse
+import re
+
+from ikgen._text import clip
+from ikgen.errors import IkgenError
+
+
+def number(text: str) -> float:
+    """A number argument: a plain float (``1``, ``-0.5``, ``nan``) or a constant expression of the
+    robot-file grammar (``pi/3``, ``-2*pi/3``, ``sqrt(2)/2``), evaluated without running code."""
+    try:
+        return float(text)  # plain numbers, nan and inf included: the solve checks them as it always did
+    except ValueError:
+        pass
+    from ikgen.description.expr import evaluate
+
+    try:
+        return evaluate(text)
+    except IkgenError as exc:
+        raise argparse.ArgumentTypeError(f"invalid float value: {clip(repr(text), 40)} ({clip(str(exc), 120)})")
+
+
+number.__name__ = "float"  # argparse names the type in its messages ("invalid float value")
+
+# A value of a number flag may start with '-' ("-pi/2", "-1e-3"); argparse takes such a word for an
+# option unless it matches this (its own pattern knows only "-1" and "-1.5").
+NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|\(|pi\b|(sin|cos|tan|asin|acos|atan|atan2|sqrt|exp|log)\()")
+
+
+def add_chain_flags(parser, base_help="URDF: base link", tip_help="URDF: tip link") -> None:
+    """--base / --tip: the links that delimit the chain of a URDF file."""
+    parser.add_argument("--base", metavar="LINK", help=base_help)
+    parser.add_argument("--tip", metavar="LINK", help=tip_help)

@@ -1,0 +1,170 @@
+"""ikgen solve: one IK problem (or every distinct solution with --all), its answer printed or as
+JSON, optionally with pictures of the iterates."""
+from __future__ import annotations
+
+import argparse
+import json
+
+import ikgen
+from ikgen.cli.args import add_chain_flags, number
+
+EPILOG = """targets:
+  vector robots (FK-expression form): --target with one value per task coordinate
+  pose robots (DH/URDF):  --target X Y Z                position only (orientation free)
+                          --target X Y Z --quat X Y Z W  quaternion, (x, y, z, w) order
+                          --target X Y Z --quat-wxyz W X Y Z
+                          --target X Y Z --rpy R P Y     roll-pitch-yaw (rad), R = Rz(Y) Ry(P) Rx(R)
+                          --matrix M00 M01 ... M33       the 4x4 T_base_tool, row by row (16 numbers)
+  numbers may be constant expressions of the robot-file grammar: pi/3, -pi/2, sqrt(2)/2, 1e-3
+pictures (need matplotlib: pip install 'ikgen[plot]'; written whether or not the solve converged):
+  --plot FIG.png        the arm at every iterate, the target (red star), the base (black square),
+                        next to the error per iteration on a log scale
+  --plot-error FIG.png  the error per iteration alone
+  --animate RUN.gif     one frame per iterate
+exit code: 0 converged, 1 not converged, 2 bad input.
+
+example (the lecture's 2R arm, target (1, 1), guess (pi/3, pi/3)):
+  ikgen solve robots/planar2r.yaml --target 1 1 --guess pi/3 pi/3 --method newton --json
+  ikgen solve robots/planar2r.yaml --target 1 1 --guess pi/3 pi/3 --method newton --tol 1e-5 \\
+      --plot newton.png --animate newton.gif
+"""
+
+#: Python argument names in SolverInputError messages -> the solve flags that set them.
+FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts", "tol": "--tol",
+         "seed": "--seed", "method": "--method", "quat_xyzw": "--quat", "quat_wxyz": "--quat-wxyz",
+         "rpy": "--rpy", "position": "--target", "timeout": "--timeout", "attempts": "--attempts"}
+
+
+def add_parser(sub) -> None:
+    s = sub.add_parser("solve", help="solve one IK problem", epilog=EPILOG,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    s.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    s.add_argument("--target", nargs="+", type=number, metavar="V", help="target task values")
+    s.add_argument("--quat", nargs=4, type=number, metavar=("X", "Y", "Z", "W"), help="orientation, (x, y, z, w)")
+    s.add_argument("--quat-wxyz", nargs=4, type=number, metavar=("W", "X", "Y", "Z"),
+                   help="orientation, (w, x, y, z)")
+    s.add_argument("--rpy", nargs=3, type=number, metavar=("R", "P", "Y"), help="orientation, roll pitch yaw (rad)")
+    s.add_argument("--matrix", nargs=16, type=number, metavar="M", help="4x4 target pose, row-major")
+    s.add_argument("--guess", nargs="+", type=number, metavar="Q", help="start configuration (default: mid-limits)")
+    s.add_argument("--method", choices=("dls", "newton"), default="dls", help="dls (default) or newton")
+    s.add_argument("--tol", type=number, default=1e-10, help="tolerance (default 1e-10)")
+    s.add_argument("--max-iter", type=int, default=None, help="iteration budget (newton 100, dls 5000)")
+    s.add_argument("--restarts", type=int, default=None, help="random restarts (newton 0, dls 500)")
+    s.add_argument("--seed", type=int, default=0, help="seed of the restarts (default 0)")
+    s.add_argument("--no-start-table", action="store_true",
+                   help="dls: always start from --guess (default: from the module's start-table entry "
+                        "nearest the target when it is nearer than the guess)")
+    s.add_argument("--no-closed-form", action="store_true",
+                   help="dls: numeric starts only (default: arms with a closed-form IK, e.g. the UR family, "
+                        "start from its exact answer nearest the guess)")
+    s.add_argument("--compiled", action="store_true",
+                   help="solve on the module's compiled twin (compiled first when missing; see: ikgen compile)")
+    add_chain_flags(s)
+    s.add_argument("--timeout", type=number, default=None, metavar="S",
+                   help="wall-time budget for restarts, in seconds (default: iterations only)")
+    s.add_argument("--all", action="store_true",
+                   help="print every distinct solution found from --attempts random starts (verified by FK)")
+    s.add_argument("--attempts", type=int, default=64, metavar="N", help="random starts for --all (default 64)")
+    s.add_argument("--json", action="store_true", help="print one JSON object")
+    s.add_argument("--plot", metavar="FIG", help="write the iterates + error figure (.png, .svg, .pdf)")
+    s.add_argument("--plot-error", metavar="FIG", help="write the error-per-iteration figure")
+    s.add_argument("--animate", metavar="GIF", help="write a GIF, one frame per iterate")
+
+
+def options_from_args(args, history=False):
+    """The IKOptions that the solve flags describe."""
+    from ikgen.runtime.options import IKOptions
+
+    return IKOptions(method=args.method, tol=args.tol, max_iter=args.max_iter, max_restarts=args.restarts,
+                     seed=args.seed, history=history, timeout=args.timeout, start_table=not args.no_start_table,
+                     closed_form=not args.no_closed_form)
+
+
+def target_from_args(robot, args):
+    """The target the flags give: a vector, a position, or a pose (a 4x4 array)."""
+    from ikgen.runtime.targets import pose
+
+    if args.matrix is not None:
+        if args.target or args.quat or args.quat_wxyz or args.rpy:
+            raise ikgen.SolverInputError("--matrix gives the whole pose; do not combine it with --target/--quat/--rpy")
+        import numpy as np
+
+        return np.array(args.matrix).reshape(4, 4)
+    if not args.target:
+        raise ikgen.SolverInputError("--target: required (or --matrix for a pose robot)")
+    orientation = args.quat or args.quat_wxyz or args.rpy
+    if robot.task != "pose":
+        if orientation:
+            raise ikgen.SolverInputError(f"--quat/--rpy: robot '{robot.name}' has a {robot.task} task "
+                                         f"{robot.task_names}; give --target only")
+        return args.target
+    if len(args.target) != 3:
+        raise ikgen.SolverInputError(f"--target: a pose robot takes X Y Z (and --quat/--rpy), "
+                                     f"found {len(args.target)} values")
+    if not orientation:
+        return args.target
+    return pose(args.target, quat_xyzw=args.quat, quat_wxyz=args.quat_wxyz, rpy=args.rpy)
+
+
+def run(args) -> int:
+    pictures = args.plot or args.plot_error or args.animate
+    if pictures:
+        from ikgen import plot
+
+        plot.require()  # before the solve: a missing extra or a bad file name is a one-line error, not a lost run
+        for path in (args.plot, args.plot_error):
+            if path:
+                plot.check_path(path)
+        if args.animate:
+            plot.check_path(args.animate, gif=True)
+    if args.compiled:
+        from ikgen.cli.compile import load_compiled
+
+        robot = load_compiled(args)
+    else:
+        robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    try:
+        target = target_from_args(robot, args)
+        if args.all:
+            if pictures:
+                raise ikgen.SolverInputError("--all: pictures show one solve; drop --plot/--animate or --all")
+            solutions = robot.ik_all(target, attempts=args.attempts, tol=args.tol, seed=args.seed)
+            return _print_all(robot, solutions, args.json)
+        result = robot.ik(target, q0=args.guess, options=options_from_args(args, history=bool(pictures)))
+    except ikgen.SolverInputError as exc:
+        name, sep, rest = str(exc).partition(": ")
+        flag = FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))
+        raise ikgen.SolverInputError(f"{flag}: {rest}" if sep and flag else str(exc)) from None
+    written = []
+    if args.plot:
+        written.append(plot.save(plot.solve_figure(result, robot, target, tol=args.tol), args.plot))
+    if args.plot_error:
+        written.append(plot.save(plot.error_figure(result, tol=args.tol), args.plot_error))
+    if args.animate:
+        written.append(plot.animate(result, robot, target, args.animate))
+    if args.json:
+        data = result.to_dict()
+        data.pop("history", None)  # the JSON stays the same with or without pictures
+        data.pop("history_error", None)
+        data["joint_names"] = list(robot.joint_names)
+        print(json.dumps(data))
+    else:
+        print(f"{robot.name}: {result.status} after {result.iterations} iteration(s), "
+              f"{result.restarts} restart(s); error {result.error:.3g}")
+        for name, value in zip(robot.joint_names, result.q):
+            print(f"  {name} = {value:.12g}")
+        for path in written:
+            print(f"wrote {path}")
+    return 0 if result.converged else 1
+
+
+def _print_all(robot, solutions, as_json) -> int:
+    if as_json:
+        print(json.dumps({"joint_names": list(robot.joint_names), "count": len(solutions),
+                          "solutions": [s.to_dict() for s in solutions]}))
+    else:
+        print(f"{robot.name}: {len(solutions)} distinct solution(s)")
+        for i, s in enumerate(solutions):
+            print(f"  [{i}] " + "  ".join(f"{n}={v:.9g}" for n, v in zip(robot.joint_names, s.q))
+                  + f"   error {s.error:.2g}")
+    return 0 if solutions else 1

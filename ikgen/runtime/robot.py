@@ -86,6 +86,8 @@ class Robot:
         # carry this robot's checked task weights
         self._packed = {}
         self._default = self._pack(DEFAULT_OPTIONS)
+        self._last_options = (DEFAULT_OPTIONS, *self._default)  # ik's last options object, packed
+        self._last_keywords = (None, {}, *self._default)  # ik's last options and keywords, packed
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
@@ -162,7 +164,7 @@ class Robot:
                 return self._default
             key = options
         else:
-            key = (options, tuple(changes.items()))
+            key = (options, *changes.items())
         try:
             return self._packed[key]
         except (KeyError, TypeError):
@@ -203,13 +205,29 @@ class Robot:
         :class:`~ikgen.runtime.options.IKOptions` (default: ``IKOptions()``); keyword arguments
         are its fields (``ik(T, tol=1e-9)`` is ``ik(T, options=IKOptions(tol=1e-9))``) and
         override those of ``options`` when both are given."""
-        if not changes and options is None:
+        # A control loop calls ik with the same options every time: the last ones are kept in one
+        # attribute (read and replaced as a whole, so threads see a matching pair) and recognised
+        # without building a memo key; any others come from the memo.
+        if changes:
+            last = self._last_keywords
+            try:
+                same = last[0] is options and last[1] == changes
+            except ValueError:  # an array value (e.g. weights) compared with another one
+                same = False
+            if same:
+                _, _, params, iparams, history = last
+            else:
+                params, iparams, history = self._packed_for(options, changes)
+                self._last_keywords = (options, changes, params, iparams, history)
+        elif options is None:
             params, iparams, history = self._default
         else:
-            try:  # the memo inline: this line runs at control-loop rates
-                params, iparams, history = self._packed[(options, tuple(changes.items())) if changes else options]
-            except (KeyError, TypeError):
+            last = self._last_options
+            if last[0] is options:
+                _, params, iparams, history = last
+            else:
                 params, iparams, history = self._packed_for(options, changes)
+                self._last_options = (options, params, iparams, history)
         # Fast path for control loops: C-contiguous float64 arrays of the right shape go straight to
         # the jitted call, which checks finiteness, the rotation and the limits itself (status
         # invalid_input); only then is the Python validation run, to say what was wrong.

@@ -9,10 +9,27 @@ module carries (``robot.checks``), so a compiled twin runs them without numba.
 """
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 
 from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
+
+#: the jitted input checks of a robot's module (each takes arrays, returns a bool or an index)
+Checks = namedtuple("Checks", "all_finite poses_ok first_outside")
+
+
+def module_checks(module) -> Checks:
+    """The jitted input checks of a robot's module: a compiled twin carries its own
+    (``_CHECKS``); a generated module uses those of ikgen.runtime.lie (numba is imported by the
+    module already)."""
+    checks = getattr(module, "_CHECKS", None)
+    if checks is None:
+        from ikgen.runtime import lie
+
+        checks = (lie.all_finite, lie.poses_ok, lie.first_outside)
+    return Checks(*checks)
 
 
 def _complex(value) -> bool:

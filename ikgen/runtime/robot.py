@@ -11,18 +11,15 @@ the ones of ``ikgen.runtime.lie``).
 """
 from __future__ import annotations
 
-from collections import namedtuple
-
 import numpy as np
 
 from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
 from ikgen.runtime import codes
-from ikgen.runtime.inputs import joint_values, start_array, target_array, task_weights
+from ikgen.runtime.inputs import joint_values, module_checks, start_array, target_array, task_weights
 from ikgen.runtime.options import DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, is_int, is_real, merged
 from ikgen.runtime.results import BatchResult, IKResult, PathResult
 
-Checks = namedtuple("Checks", "all_finite poses_ok first_outside")
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
 _INVALID = float(codes.INVALID)
 _CONVERGED = float(codes.CONVERGED)
@@ -30,18 +27,6 @@ _CONVERGED = float(codes.CONVERGED)
 _BATCH_OPTIONS = tuple(name for name in OPTION_NAMES if name not in ("timeout", "history"))
 _ALL_OPTIONS = ("tol", "weights", "frame", "seed", "max_iter")
 _MEMO_SIZE = 1024
-
-
-def module_checks(module) -> Checks:
-    """The jitted input checks of a robot's module: a compiled twin carries its own
-    (``_CHECKS``); a generated module uses those of ikgen.runtime.lie (numba is imported by the
-    module already)."""
-    checks = getattr(module, "_CHECKS", None)
-    if checks is None:
-        from ikgen.runtime import lie
-
-        checks = (lie.all_finite, lie.poses_ok, lie.first_outside)
-    return Checks(*checks)
 
 
 def _without_timeout(options: IKOptions) -> IKOptions:

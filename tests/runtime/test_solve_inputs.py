@@ -1,4 +1,4 @@
-"""Solve requests (issue 6, items 3-4): bad ones raise SolverInputError naming the argument (exit 2
+"""Solve requests: bad ones raise SolverInputError naming the argument (exit 2
 and one line on the CLI); hard but valid ones return finite answers with an honest flag, checked
 here against numpy FK chains written independently of ikgen."""
 from __future__ import annotations
@@ -350,8 +350,8 @@ def test_very_large_robot(scaled_robots, method):
 
 # -- NaN in the FK must never look like convergence ----------------------------------------------------
 def test_residuals_propagate_nan():
-    """Bug fixed: vector_residual compared abs(e_i) > measure, which is False for NaN, so a NaN
-    component was skipped (error 0 -> 'converged'); pose_residual's max(pos, rot) dropped a NaN rot."""
+    """A NaN residual component makes the error measure NaN (never 0, never 'converged'): in the
+    vector residual (a comparison with NaN is False) and in the pose residual's max(pos, rot)."""
     from ikgen.runtime import lie
 
     e, work = np.empty(2), np.empty((3, 3))

@@ -29,6 +29,14 @@ _ALL_OPTIONS = ("tol", "weights", "frame", "seed", "max_iter")
 _MEMO_SIZE = 1024
 
 
+def _hashable(changes: dict) -> bool:
+    try:
+        hash(tuple(changes.values()))
+    except TypeError:
+        return False
+    return True
+
+
 def _without_timeout(options: IKOptions) -> IKOptions:
     """options for a method that solves many problems: no time budget, no history."""
     return options.replace(timeout=None, history=False) if options.timeout is not None or options.history else options
@@ -203,7 +211,8 @@ class Robot:
                 _, _, params, iparams, history = last
             else:
                 params, iparams, history = self._packed_for(options, changes)
-                self._last_keywords = (options, changes, params, iparams, history)
+                if _hashable(changes):  # an array or a list could change in place before the next call
+                    self._last_keywords = (options, changes, params, iparams, history)
         elif options is None:
             params, iparams, history = self._default
         else:

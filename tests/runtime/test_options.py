@@ -119,6 +119,16 @@ def test_keywords_and_an_options_object_give_the_same_answers(planar2r, ur5, cha
             assert same(by_options, robot.ik(target.tolist(), q0.tolist(), options=options))  # checked path
 
 
+def test_weights_changed_in_place_between_calls_are_seen(planar2r):
+    """ik remembers the keywords it was last given; an array changed in place since is read again."""
+    weights = np.array([1.0, 1.0])
+    first = planar2r.ik([1.0, 1.0], [0.3, 0.2], weights=weights)
+    weights[1] = 0.0  # y no longer counts
+    masked = planar2r.ik([1.0, 1.0], [0.3, 0.2], weights=weights)
+    assert same(masked, planar2r.ik([1.0, 1.0], [0.3, 0.2], weights=(1.0, 0.0)))
+    assert not same(first, masked)
+
+
 def test_keywords_override_the_options_object(ur5):
     (target, q0), = problems(ur5, 1)
     base = IKOptions(max_iter=40, max_restarts=0, closed_form=False)

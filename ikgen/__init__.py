@@ -1,9 +1,10 @@
 """ikgen: inverse kinematics by code generation.
 
     robot = ikgen.load("robots/planar2r.yaml")
-    result = robot.ik([1.0, 1.0], q0=[1.0472, 1.0472], method="newton")
+    result = robot.ik([1.0, 1.0], q0=[math.pi / 3, math.pi / 3], method="newton")
 
-Public API: load, build, check, Robot, IKResult and the errors. Imports are lazy so that a
+Public API: load, build, check, read_spec, Robot, IKOptions, IKResult, BatchResult, PathResult and
+the errors. Imports are lazy so that a
 control program importing a generated module (which imports ikgen.runtime) never pays for
 sympy.
 """
@@ -19,7 +20,8 @@ from ikgen.errors import (  # noqa: E402  (errors are cheap and always wanted)
     StaleGeneratedError,
 )
 
-__all__ = ["load", "build", "check", "read_spec", "Robot", "IKResult", "IkgenError", "DescriptionError",
+__all__ = ["load", "build", "check", "read_spec", "Robot", "IKOptions", "IKResult", "BatchResult", "PathResult",
+           "IkgenError", "DescriptionError",
            "SolverInputError", "StaleGeneratedError", "CodegenError", "__version__"]
 
 
@@ -28,8 +30,16 @@ def __getattr__(name):
         from ikgen import api
 
         return getattr(api, name)
-    if name in ("Robot", "IKResult"):
-        from ikgen.runtime import solver
+    if name == "Robot":
+        from ikgen.runtime.robot import Robot
 
-        return getattr(solver, name)
+        return Robot
+    if name == "IKOptions":
+        from ikgen.runtime.options import IKOptions
+
+        return IKOptions
+    if name in ("IKResult", "BatchResult", "PathResult"):
+        from ikgen.runtime import results
+
+        return getattr(results, name)
     raise AttributeError(f"module 'ikgen' has no attribute {name!r}")

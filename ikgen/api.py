@@ -123,7 +123,7 @@ def check(paths=None, out_dir="generated", rebuild=False, robots_dir="robots"):
 
 # -- loading ---------------------------------------------------------------------------------------
 def load(path, base=None, tip=None, compiled=False):
-    """A :class:`~ikgen.runtime.solver.Robot` for a robot file (.yaml/.urdf) or a generated .py.
+    """A :class:`~ikgen.runtime.robot.Robot` for a robot file (.yaml/.urdf) or a generated .py.
 
     Robot files are generated into a content-addressed cache ($IKGEN_CACHE_DIR, default
     ~/.cache/ikgen), so a changed robot always gets a new module and numba cache.

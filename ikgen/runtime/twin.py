@@ -35,7 +35,7 @@ import numpy as np
 from ikgen.errors import IkgenError
 from ikgen.loading import cache_dir, import_generated, read_generated
 from ikgen.runtime import RUNTIME_SHA256
-from ikgen.runtime.solver import Robot
+from ikgen.runtime.robot import Robot
 
 TWIN_FORMAT = 2
 META = "meta.json"

@@ -12,7 +12,8 @@ import os
 
 from ikgen.errors import StaleGeneratedError
 
-_JITTED_SOURCES = ("analytic.py", "codes.py", "layout.py", "linalg.py", "lie.py", "loop.py", "rotations.py")
+_JITTED_SOURCES = ("_numba_ext.py", "angles.py", "closed_form.py", "codes.py", "joint_space.py", "layout.py", "linalg.py",
+                   "lie.py", "loop.py", "rotations.py", "steps.py")
 
 
 def _runtime_sha256() -> str:

@@ -8,6 +8,6 @@ STATUS_NAMES = ("converged", "max_iter", "singular", "stalled", "out_of_limits",
                 "invalid_input")
 NEWTON, DLS = 0, 1
 # iparams[6], the global aids of a DLS solve (bits): start from the start table; move a joint that
-# turns a full circle a turn back inside when an iterate passes one of its limits (loop._project);
-# start from the closed-form answer nearest q0 where the arm has one (runtime/analytic.py)
+# turns a full circle a turn back inside when an iterate passes one of its limits (joint_space.project);
+# start from the closed-form answer nearest q0 where the arm has one (runtime/closed_form.py)
 AID_START_TABLE, AID_WRAP_TURNS, AID_CLOSED_FORM = 1, 2, 4

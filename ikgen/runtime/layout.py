@@ -2,11 +2,11 @@
 (plain Python: the code generator imports it without numba)."""
 from __future__ import annotations
 
-STALL_WINDOW = 2  # iterations over which a DLS start must cut its error by 20 % (loop.py)
-START_TABLE_ROWS = 128  # configurations in a generated module's start table (codegen/starts.py)
-# float64 entries of a closed-form start's geometry (runtime/analytic.py has the layout)
+STALL_WINDOW = 2  # iterations over which a DLS start must cut its error by loop.STALL_DROP
+START_TABLE_ROWS = 128  # configurations in a generated module's start table (analysis/start_table.py)
+# float64 entries of a closed-form start's geometry (runtime/closed_form.py has the layout)
 THREE_PARALLEL_SIZE = 3 * 5 + 3 * 3 + 3 + 9 + 3 * 3 + 1 + 3  # 49
-CLOSED_FORM_ANSWERS = 8  # at most this many closed-form answers are compared (runtime/analytic.py)
+CLOSED_FORM_ANSWERS = 8  # at most this many closed-form answers are compared (runtime/closed_form.py)
 CLOSED_FORM_WORK = CLOSED_FORM_ANSWERS * 14  # each: cos and sin of its 6 joints, exact flag, distance
 
 

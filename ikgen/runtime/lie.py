@@ -181,7 +181,7 @@ def pose_start_rank(F, target, frame, weights, table_f, rot_weight, near, dist):
     if d0 < near:
         return d0
     # |dR|_F^2 = 6 - 2 R:R_target: one pass over the rows with the target's entries as scalars
-    # (LLVM vectorises it over the rows; a pass per entry re-read dist nine times: 217 -> 128 ns)
+    # (LLVM vectorises it over the rows; a pass per entry would re-read dist nine times)
     c = 6.0 * wr
     t0, t1, t2 = -2.0 * wr * target[0, 0], -2.0 * wr * target[0, 1], -2.0 * wr * target[0, 2]
     t3, t4, t5 = -2.0 * wr * target[1, 0], -2.0 * wr * target[1, 1], -2.0 * wr * target[1, 2]

@@ -9,8 +9,8 @@ import numba
 def ldl_solve(M, b, x, dinv, n):
     """Solve M x = b for the leading (n, n) block of a symmetric positive definite M by
     M = L D L^T (right-looking, reciprocal pivots: the 6x6 solve is latency-bound, and this
-    form has the shortest dependency chain; 80 ns against 215 ns for the dot-product
-    Cholesky with square roots, measured at n = 6). Destroys M's lower triangle.
+    form has a shorter dependency chain than a Cholesky with square roots). Destroys M's
+    lower triangle.
     Returns False when a pivot is not positive."""
     for k in range(n):
         d = M[k, k]

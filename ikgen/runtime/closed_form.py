@@ -1,9 +1,9 @@
 """Closed-form starts: the exact IK of arms whose geometry allows one, as the first DLS start.
 
-A numeric loop from a table row needs a median 7 iterations on a UR5 and restarts when it lands
-in a local minimum; the closed form lands on an answer directly, and the loop only confirms it
+A numeric loop from a table row needs several iterations and restarts when it lands in a local
+minimum; the closed form lands on an answer directly, and the loop only confirms it
 (its FK, residual and limits decide success, as for any start). Which arms qualify and their
-geometry are found at build time (``ikgen.codegen.analytic``); this module is the jitted part.
+geometry are found at build time (``ikgen.analysis.closed_form``); this module is the jitted part.
 
 Kinematics in product-of-exponentials form, all vectors in the base frame at q = 0: joint i
 turns about the line through o_i along h_i, and T(q) = e1(q1) ... e6(q6) T(0), where e_i is
@@ -29,8 +29,9 @@ import math
 
 import numba
 
+from ikgen.runtime.angles import TWO_PI
+from ikgen.runtime.joint_space import wrap_angle
 from ikgen.runtime.layout import THREE_PARALLEL_SIZE  # noqa: F401  (the layout below)
-from ikgen.runtime.loop import TWO_PI, wrap_angle
 
 _PER_TURN = 1.0 / TWO_PI
 _PER_QUARTER = 2.0 / math.pi
@@ -106,7 +107,7 @@ def sp4(h, k, p, d):
     """(cos t1, sin t1, cos t2, sin t2, count, exact) for the angles t with h . rot(k, t) p = d:
     count 2 (two answers) or 1 (a double root, a degenerate case, or least squares: the t nearest
     to d, exact False). Angles as (cos, sin) pairs: the caller needs those, and atan2 / acos
-    (~20 ns each) would dominate the closed form's cost."""
+    would dominate the closed form's cost."""
     hk = _dot(h, k)
     kp = _dot(k, p)
     A = _dot(h, p) - kp * hk  # h . rot(k, t) p = kp hk + A cos t + B sin t
@@ -158,8 +159,7 @@ def _nearest_turn(t, q0, lower, upper, continuous):
 @numba.njit(inline="always")
 def _cos_sin(x):
     """(cos x, sin x) to ~2e-9, for ranking the answers by their distance to q0 only: a quadrant
-    and polynomials without branches (libm's 12 calls for q0 took 0.1 us of the closed form's
-    0.76). x within +-1e6 rad."""
+    and polynomials without branches, cheaper than libm's sin and cos. x within +-1e6 rad."""
     j = math.floor(x * _PER_QUARTER + 0.5)
     r = (x - j * _QUARTER_HI) - j * _QUARTER_LO  # in [-pi/4, pi/4]
     r2 = r * r
@@ -204,9 +204,8 @@ def three_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
 
     Angles stay (cos, sin) pairs until one answer is chosen, and the distance to q0 is
     1 - cos(q - q0) per joint: 6 polynomial sine/cosine pairs of q0 and 6 atan2 for the chosen
-    answer instead of ~30 atan2 and acos for all 8. Cost per call (1000 UR5 targets): 1.76 us
-    with atan2 / acos everywhere, 0.76 with pairs, 0.64 with the polynomial, 0.55 with q2 + q3 + q4
-    from R5 h6 (one rotation instead of four)."""
+    answer instead of ~30 atan2 and acos for all 8; q2 + q3 + q4 comes from R5 h6 (one rotation
+    instead of four)."""
     h1, h, h5, h6, x = _v(g, 0), _v(g, 3), _v(g, 6), _v(g, 9), _v(g, 12)
     o1, o2, u = _v(g, 15), _v(g, 18), _v(g, 24)  # c itself (g[21:24]) enters through u and c4
     a, b, c4 = _v(g, 36), _v(g, 39), _v(g, 42)
@@ -274,7 +273,7 @@ def three_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
             return False
         o = 14 * pick
         inside = True
-        for i in range(6):  # into q directly: ~60 ns faster than keeping q and copying at the end
+        for i in range(6):  # into q directly: no copy at the end
             q[i] = _nearest_turn(math.atan2(work[o + 6 + i], work[o + i]), q0[i], lower[i], upper[i], continuous[i])
             inside = inside and q[i] == q[i]
         if inside:

@@ -4,19 +4,18 @@ Read off the planned kernels numerically at build time (no sympy work): at q = 0
 Jacobian's columns give each joint's axis h_i (angular part) and a point o_i on it
 (o_i = p_tool + h_i x v_i), and FK gives T(0). That product-of-exponentials form is checked
 against FK at a few configurations before it is trusted; an arm that fails any test simply has
-no closed-form start (``ikgen.runtime.analytic``), and the numeric loop is unchanged for it.
+no closed-form start (``ikgen.runtime.closed_form``), and the numeric loop is unchanged for it.
 
 Only the start depends on this geometry: the loop still confirms every answer by its own FK,
 so geometry that is off by the tolerances below costs an iteration, never a wrong answer.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ikgen.codegen.starts import _python_kernel
+from ikgen.codegen.kernel_source import python_function
 from ikgen.runtime.layout import THREE_PARALLEL_SIZE
+from ikgen.runtime.rotations import axis_angle_matrix
 
 PARALLEL_TOL = 1e-9   # |h_i x h_j| below this: parallel axes
 MEET_TOL = 1e-9       # m (relative to the reach): axes this close meet
@@ -25,17 +24,11 @@ _CHECK_Q = ((0.3, -0.7, 1.1, -1.9, 2.3, -2.9, 0.5), (-2.2, 1.4, -0.4, 0.9, -1.3,
             (1.7, 2.8, -2.5, -0.2, 0.6, 1.9, 2.2))
 
 
-def _rot(k, t):
-    k = np.asarray(k, dtype=float)
-    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
-    return np.eye(3) + math.sin(t) * K + (1.0 - math.cos(t)) * (K @ K)
-
-
 def _poe(axes, points, M, q):
     T = np.eye(4)
     for h, o, t in zip(axes, points, q, strict=True):
         E = np.eye(4)
-        E[:3, :3] = _rot(h, t)
+        E[:3, :3] = axis_angle_matrix(h, t)
         E[:3, 3] = o - E[:3, :3] @ o
         T = T @ E
     return T @ M
@@ -55,7 +48,7 @@ def _clean(values, digits=12):
 
 
 def closed_form(spec, kernels):
-    """(kind, geometry): kind "three_parallel" with its float list (runtime.analytic's layout),
+    """(kind, geometry): kind "three_parallel" with its float list (runtime.closed_form's layout),
     or (None, []) for an arm without a closed-form start."""
     if spec.task != "pose" or spec.dof != 6 or any(j.type != "revolute" for j in spec.joints):
         return None, []
@@ -63,8 +56,8 @@ def closed_form(spec, kernels):
     if order != list(range(6)):
         return None, []
     by_name = {k.name: k for k in kernels}
-    fkj = _python_kernel(by_name["fk_jacobian"], 6)
-    fk = _python_kernel(by_name["fk"], 6)
+    fkj = python_function(by_name["fk_jacobian"])
+    fk = python_function(by_name["fk"])
     M, J = np.zeros((4, 4)), np.zeros((6, 6))
     try:
         fkj(np.zeros(6), M, J)

@@ -5,15 +5,15 @@ The header is the one place the generated-file format lives; ``parse_header`` re
 """
 from __future__ import annotations
 
-import math
-import re
 import string
 
-from ikgen.codegen.analytic import closed_form
+from ikgen.analysis.closed_form import closed_form
+from ikgen.analysis.start_table import start_table
 from ikgen.codegen.header import FORMAT_VERSION, body_sha256, generator_sha256, make_header
+from ikgen.codegen.kernel_source import jitted_source
 from ikgen.codegen.kernels import plan_kernels
-from ikgen.codegen.starts import start_table
 from ikgen.runtime import RUNTIME_SHA256
+from ikgen.runtime.angles import TWO_PI
 from ikgen.runtime.layout import scratch_size
 from ikgen.symbolic.model import turn_periodic
 
@@ -25,10 +25,12 @@ import numba
 import numpy as np
 
 from ikgen import runtime as _runtime
-from ikgen.runtime import analytic as _analytic
+from ikgen.runtime import closed_form as _closed_form
+from ikgen.runtime import codes as _codes
 from ikgen.runtime import lie as _lie
 from ikgen.runtime import loop as _loop
 from ikgen.runtime import solver as _solver
+from ikgen.runtime._numba_ext import view2d as _view2d
 
 FORMAT_VERSION = $format_version
 NAME = $name
@@ -44,9 +46,9 @@ Q_LOWER = np.array($lower)
 Q_UPPER = np.array($upper)
 CONTINUOUS = np.array($continuous)
 # joints whose FK repeats every turn and whose limits span one: past a limit, the loop moves them a
-# turn back inside instead of clamping (loop._project)
+# turn back inside instead of clamping (joint_space.project)
 WRAPS = np.array($wraps)
-# some joint turns less than a full circle: the loop holds joints at their limits (loop._damped_solve)
+# some joint turns less than a full circle: the loop holds joints at their limits (steps.damped_solve)
 HOLD_AT_LIMITS = $hold
 TASK = $task
 TASK_NAMES = $task_names
@@ -60,7 +62,7 @@ _runtime.check_module(__file__, RUNTIME_SHA256, SOURCE)
 
 $kernels
 
-# Start table (codegen/starts.py): $table_rows configurations drawn uniformly within the limits and
+# Start table (analysis/start_table.py): $table_rows configurations drawn uniformly within the limits and
 # their FK ($table_f_doc), rounded. A DLS solve starts from the row whose pose
 # is nearest its target when that is nearer than q0's, and restarts from the next nearest (loop.solve).
 START_Q = $table_q
@@ -69,7 +71,7 @@ START_ROT_WEIGHT = $rot_weight  # $rot_weight_doc
 START_NEAR = $near  # a q0 nearer its target than this (1e-4 reach^2) is kept without ranking
 _START_F_BY_COLUMN = np.ascontiguousarray(START_F.T)  # (columns, rows): the ranking vectorises over rows
 
-# Closed-form start (codegen/analytic.py): $closed_form_doc
+# Closed-form start (analysis/closed_form.py): $closed_form_doc
 CLOSED_FORM = $closed_form
 CLOSED_FORM_GEOMETRY = np.array($closed_form_geometry)
 
@@ -101,13 +103,13 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
     info = ws[0:8]
     if not $target_ok(target):
         info[:] = 0.0
-        info[0] = _loop.INVALID
+        info[0] = _codes.INVALID
         return
     F = $value_view
-    J = _loop.view2d(ws, _J_AT, $task_dim, $dof)
-    _loop.solve(fk_jacobian, $residual, $rank, $seed, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS, WRAPS,
-                HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, CLOSED_FORM_GEOMETRY,
-                target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out, info, hist)
+    J = _view2d(ws, _J_AT, $task_dim, $dof)
+    _loop.solve(fk_jacobian, $residual, $rank, $closed_form_start, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
+                WRAPS, HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
+                CLOSED_FORM_GEOMETRY, target, q0, params, iparams, F, J, ws[_SCRATCH_AT:], q_out, info, hist)
 
 
 @numba.njit(cache=True, parallel=True, fastmath={"reassoc", "contract"})
@@ -123,16 +125,16 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
         ws = np.empty(WORKSPACE_SIZE)
         ip = iparams.copy()
         F = $value_view
-        J = _loop.view2d(ws, _J_AT, $task_dim, $dof)
+        J = _view2d(ws, _J_AT, $task_dim, $dof)
         scratch = ws[_SCRATCH_AT:]
         for i in range(c * count // blocks, (c + 1) * count // blocks):
             if not $target_ok(targets[i]):
                 info_out[i, :] = 0.0
-                info_out[i, 0] = _loop.INVALID
+                info_out[i, 0] = _codes.INVALID
                 continue
             ip[3] = iparams[3] + i
-            _loop.solve(fk_jacobian, $residual, $rank, $seed, $dof, $task_dim, Q_LOWER, Q_UPPER, CONTINUOUS,
-                        WRAPS, HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
+            _loop.solve(fk_jacobian, $residual, $rank, $closed_form_start, $dof, $task_dim, Q_LOWER, Q_UPPER,
+                        CONTINUOUS, WRAPS, HOLD_AT_LIMITS, START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR,
                         CLOSED_FORM_GEOMETRY, targets[i], q0s[i], params, ip, F, J, scratch, q_out[i], info_out[i], hist)
 
 
@@ -140,16 +142,6 @@ def solve_batch_into(targets, q0s, params, iparams, q_out, info_out):
 robot = _solver.Robot(sys.modules[__name__])
 ik = robot.ik
 ''')
-
-
-def _kernel_source(k) -> str:
-    lines = ["@numba.njit(cache=True)", f"def {k.name}(q, {', '.join(k.args)}):", f'    """{k.doc}"""']
-    used_q = sorted({int(m) for code in [c for _, c in k.temps] + [c for _, c in k.stores]
-                     for m in re.findall(r"\bq(\d+)\b", code)})
-    lines += [f"    q{i} = q[{i}]" for i in used_q]
-    lines += [f"    {name} = {code}" for name, code in k.temps]
-    lines += [f"    {target} = {code}" for target, code in k.stores]
-    return "\n".join(lines) + "\n"
 
 
 def _floats(values):
@@ -165,10 +157,10 @@ def _table(rows, width) -> str:
 _CLOSED_FORM_DOC = {
     None: "none for this arm; every start is numeric",
     "three_parallel": ("axes 2-4 parallel and axes 5, 6 meeting (the UR family); a DLS\n# solve "
-                       "starts from the exact answer nearest q0 (runtime/analytic.py; layout there)"),
+                       "starts from the exact answer nearest q0 (runtime/closed_form.py; layout there)"),
 }
 
-_TURN = 2 * math.pi - 1e-9  # limits at least this far apart let a joint turn a full circle
+_TURN = TWO_PI - 1e-9  # limits at least this far apart let a joint turn a full circle
 
 
 def render_module(spec, model, source_label: str) -> str:
@@ -214,9 +206,9 @@ def render_module(spec, model, source_label: str) -> str:
         point_names=repr(tuple(name for name, _ in spec.points)) if spec.form == "fk" else repr(()),
         points_shape=repr(points_shape),
         ops=repr({k.name: k.ops for k in kernels}),
-        kernels="\n\n".join(_kernel_source(k) for k in kernels),
+        kernels="\n\n".join(jitted_source(k) for k in kernels),
         target_doc="(4, 4) T_base_tool" if spec.task == "pose" else f"({spec.task_dim},)",
-        value_view="_loop.view2d(ws, _F_AT, 4, 4)" if spec.task == "pose" else "ws[_F_AT:_J_AT]",
+        value_view="_view2d(ws, _F_AT, 4, 4)" if spec.task == "pose" else "ws[_F_AT:_J_AT]",
         value_size=value_size,
         ws_size=8 + value_size + spec.task_dim * spec.dof + scratch_size(spec.dof, spec.task_dim),
         target_shape_check=("target.shape[0] == 4 and target.shape[1] == 4" if spec.task == "pose"
@@ -235,7 +227,8 @@ def render_module(spec, model, source_label: str) -> str:
         closed_form=repr(form),
         closed_form_doc=_CLOSED_FORM_DOC[form],
         closed_form_geometry=_floats(geometry),
-        seed="_analytic.three_parallel_seed" if form == "three_parallel" else "_analytic.no_seed",
+        closed_form_start=("_closed_form.three_parallel_seed" if form == "three_parallel"
+                           else "_closed_form.no_seed"),
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",
     )
     header = make_header(source_label, spec.sha256(), generator_sha256(), RUNTIME_SHA256, body_sha256(body))

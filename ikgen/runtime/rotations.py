@@ -1,6 +1,6 @@
-"""Rotation conversions in plain numpy (no numba): quaternions and roll-pitch-yaw to matrices
-and back. ``ikgen.runtime.targets`` builds pose targets with these, so a program that loads a
-compiled robot never imports numba for them."""
+"""Rotation conversions in plain numpy (no numba): quaternions, roll-pitch-yaw and axis-angle to
+matrices and back. ``ikgen.runtime.targets`` builds pose targets with these, so a program that
+loads a compiled robot never imports numba for them."""
 from __future__ import annotations
 
 import math
@@ -43,3 +43,11 @@ def rpy_to_matrix(roll, pitch, yaw) -> np.ndarray:
     return np.array([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
                      [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
                      [-sp_, cp * sr, cp * cr]])
+
+
+def axis_angle_matrix(axis, angle) -> np.ndarray:
+    """(3, 3) rotation by ``angle`` (rad) about the unit ``axis`` (Rodrigues: I + sin t K + (1 - cos t) K^2,
+    K the cross-product matrix of the axis)."""
+    k = np.asarray(axis, dtype=float)
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)

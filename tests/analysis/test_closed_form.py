@@ -1,4 +1,4 @@
-"""Closed-form starts (codegen/analytic.py, runtime/analytic.py): which arms get one, that the
+"""Closed-form starts (analysis/closed_form.py, runtime/closed_form.py): which arms get one, that the
 subproblems solve their equations, that every answer the closed form gives is an exact IK
 answer (checked with the module's own FK, an independent path), that the start is the answer
 nearest q0, and that the facade then needs no iteration while a masked target still solves
@@ -13,9 +13,9 @@ from tests.helpers import ROBOTS
 
 from generated import iiwa14, panda_urdf, planar2r, puma560, scara, stanford, ur5, ur5_urdf
 from ikgen import api
-from ikgen.codegen.analytic import closed_form
+from ikgen.analysis.closed_form import closed_form
 from ikgen.codegen.kernels import plan_kernels
-from ikgen.runtime import analytic
+from ikgen.runtime import closed_form as runtime_closed_form
 from ikgen.runtime.layout import CLOSED_FORM_WORK
 from ikgen.runtime.lie import rotation_error
 from ikgen.symbolic.model import build_model
@@ -63,11 +63,11 @@ def test_subproblems_solve_their_equations(rng):
         k, p, h = _unit(rng), rng.normal(size=3), rng.normal(size=3)
         t = rng.uniform(-math.pi, math.pi)
         # sp1: the turn of p onto rot(k, t) p
-        c, s = analytic.sp1(tuple(k), tuple(p), tuple(_rot(k, t) @ p))
+        c, s = runtime_closed_form.sp1(tuple(k), tuple(p), tuple(_rot(k, t) @ p))
         assert abs(math.atan2(s, c) - t) < 1e-9 or abs(abs(math.atan2(s, c) - t) - 2 * math.pi) < 1e-9
         # sp4: h . rot(k, t) p = d has t among its answers, and every answer solves it
         d = float(h @ _rot(k, t) @ p)
-        c1, s1, c2, s2, count, exact = analytic.sp4(tuple(h), tuple(k), tuple(p), d)
+        c1, s1, c2, s2, count, exact = runtime_closed_form.sp4(tuple(h), tuple(k), tuple(p), d)
         assert exact and count in (1, 2)
         answers = _angles((c1, c2), (s1, s2), count)
         assert all(abs(h @ _rot(k, a) @ p - d) < 1e-9 for a in answers)
@@ -75,19 +75,19 @@ def test_subproblems_solve_their_equations(rng):
         # sp3: |rot(k, t) p1 - p2| = d likewise
         p2 = rng.normal(size=3)
         d3 = float(np.linalg.norm(_rot(k, t) @ p - p2))
-        c1, s1, c2, s2, count, exact = analytic.sp3(tuple(k), tuple(p), tuple(p2), d3)
+        c1, s1, c2, s2, count, exact = runtime_closed_form.sp3(tuple(k), tuple(p), tuple(p2), d3)
         answers = _angles((c1, c2), (s1, s2), count)
         assert exact and all(abs(np.linalg.norm(_rot(k, a) @ p - p2) - d3) < 1e-9 for a in answers)
     # out of reach: one least-squares answer, flagged inexact
-    c1, s1, _, _, count, exact = analytic.sp4((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0), 2.0)
+    c1, s1, _, _, count, exact = runtime_closed_form.sp4((1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (1.0, 0.0, 0.0), 2.0)
     assert count == 1 and not exact and abs(math.atan2(s1, c1)) < 1e-12
 
 
 def _seed(module, target, q0):
     q = np.full(6, np.nan)
     work = np.zeros(CLOSED_FORM_WORK)
-    found = analytic.three_parallel_seed(module.CLOSED_FORM_GEOMETRY, target, q0, 6, module.Q_LOWER, module.Q_UPPER,
-                                         module.CONTINUOUS, q, work)
+    found = runtime_closed_form.three_parallel_seed(module.CLOSED_FORM_GEOMETRY, target, q0, 6, module.Q_LOWER,
+                                                    module.Q_UPPER, module.CONTINUOUS, q, work)
     return found, q, work
 
 
@@ -196,8 +196,8 @@ def test_without_an_answer_within_the_limits_there_is_no_closed_form_start(rng):
     q0 = q_true + 1.0
     q = np.full(6, np.nan)
     work = np.zeros(CLOSED_FORM_WORK)
-    found = analytic.three_parallel_seed(ur5_urdf.CLOSED_FORM_GEOMETRY, robot.fk(q_true), q0, 6, q0 - 0.01, q0 + 0.01,
-                                         ur5_urdf.CONTINUOUS, q, work)
+    found = runtime_closed_form.three_parallel_seed(ur5_urdf.CLOSED_FORM_GEOMETRY, robot.fk(q_true), q0, 6, q0 - 0.01,
+                                                    q0 + 0.01, ur5_urdf.CONTINUOUS, q, work)
     assert not found
     found, q, _ = _seed(ur5_urdf, robot.fk(q_true), q0)  # the module's own limits: found
     assert found and np.abs(robot.fk(q) - robot.fk(q_true)).max() < 1e-9

@@ -1,4 +1,4 @@
-"""The start table of the generated modules (codegen/starts.py, loop.solve): what it holds, how it
+"""The start table of the generated modules (analysis/start_table.py, loop.solve): what it holds, how it
 is ranked, and when a solve starts from it (DLS only, only when nearer than q0, never in ik_path's
 warm pass or ik_all)."""
 from __future__ import annotations

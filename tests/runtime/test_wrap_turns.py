@@ -1,5 +1,5 @@
 """Joints whose limits span a full turn: an iterate that passes one limit moves a turn back inside
-(loop._project, module.WRAPS) instead of being clamped there."""
+(joint_space.project, module.WRAPS) instead of being clamped there."""
 from __future__ import annotations
 
 import math
@@ -9,7 +9,7 @@ import pytest
 
 from generated import panda_urdf, scara, ur5_urdf
 from ikgen import api
-from ikgen.runtime import loop
+from ikgen.runtime import codes, joint_space
 from ikgen.symbolic.model import build_model, turn_periodic
 
 
@@ -38,10 +38,10 @@ def test_project_moves_a_turning_joint_a_turn_back_and_clamps_the_rest():
     continuous = np.zeros(4, dtype=np.bool_)
     wraps = np.array([True, True, False, False])
     q = np.array([6.4, -3.3, 1.2, 6.4])
-    loop._project(q, 4, lower, upper, continuous, wraps, True, True)
+    joint_space.project(q, 4, lower, upper, continuous, wraps, True, True)
     assert np.allclose(q, [6.4 - 2 * math.pi, -3.3 + 2 * math.pi, 1.0, 2 * math.pi])
     q = np.array([6.4, -3.3, 1.2, 6.4])
-    loop._project(q, 4, lower, upper, continuous, wraps, True, False)  # a local solve: clamped
+    joint_space.project(q, 4, lower, upper, continuous, wraps, True, False)  # a local solve: clamped
     assert np.allclose(q, [2 * math.pi, -math.pi, 1.0, 2 * math.pi])
 
 
@@ -67,4 +67,4 @@ def test_a_solution_a_turn_past_the_limit_is_reached_without_a_restart():
     q_out = np.empty(6)
     ws = np.empty(ur5_urdf.WORKSPACE_SIZE)
     ur5_urdf.solve_into(target, q0, params, iparams, q_out, ws, np.empty((0, 7)))
-    assert ws[0] != loop.CONVERGED or abs(q_out[0] - 0.02) > 1.0
+    assert ws[0] != codes.CONVERGED or abs(q_out[0] - 0.02) > 1.0

@@ -56,7 +56,8 @@ def rng_state(seed):
 @numba.njit(inline="always")
 def rand(state):
     """splitmix64: (a uniform float in [0, 1), the next uint64 state); deterministic per seed
-    (``angles.splitmix64_bits`` is the same stream in plain Python)."""
+    (``angles.splitmix64_bits`` is the same stream in plain Python). ``state`` must be typed
+    uint64 (from rng_state): an int64 would promote the sums to float64."""
     state = state + np.uint64(SPLITMIX64_GAMMA)
     z = state
     z = (z ^ (z >> np.uint64(30))) * np.uint64(SPLITMIX64_MIX1)

@@ -6,6 +6,10 @@ was expected, one line each (:class:`~ikgen.errors.SolverInputError`).
 
 The robot-specific checks (finiteness, proper poses, limits) are the jitted ones the robot's
 module carries (``robot.checks``), so a compiled twin runs them without numba.
+
+Joint values and target coordinates are bounded by MAX_MAGNITUDE (1e6 rad or m): a value that
+large is a unit mistake, and beyond about 1e154 the squares in the loop's error norms overflow
+to inf, so the bound keeps every answer of an accepted request finite.
 """
 from __future__ import annotations
 
@@ -15,6 +19,12 @@ import numpy as np
 
 from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
+
+#: the largest |joint value| (rad or m) and |target coordinate| (m, or the task's unit) accepted
+MAX_MAGNITUDE = 1e6
+# numpy dtype kinds that are numbers: signed and unsigned integers and floats (not bool 'b',
+# complex 'c', object 'O', strings 'U'/'S', times 'm'/'M', records 'V')
+_REAL_KINDS = frozenset("iuf")
 
 #: the jitted input checks of a robot's module (each takes arrays, returns a bool or an index)
 Checks = namedtuple("Checks", "all_finite poses_ok first_outside")
@@ -40,12 +50,31 @@ def _complex(value) -> bool:
         return False
 
 
+def _not_real(value) -> bool:
+    """True for what float64 conversion would silently reinterpret or misread: strings, bytes,
+    dicts, complex values, and arrays (or lists) of bools, objects or strings."""
+    if isinstance(value, (str, bytes, dict)) or _complex(value):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind not in _REAL_KINDS  # an object array too: it holds anything
+    if isinstance(value, (bool, np.bool_)):
+        return True
+    if isinstance(value, (list, tuple)):
+        try:
+            kind = np.asarray(value).dtype.kind  # a list of bools is a bool array
+        except (TypeError, ValueError, OverflowError):  # ragged lists: the float conversion reports them
+            return False
+        return kind in "bUSc"  # 'O' (Fractions, ints beyond 64 bits, mixed) converts one by one
+    return False
+
+
 def as_float_array(value, what: str, all_finite) -> np.ndarray:
-    """value as a float64 array, every entry finite (``all_finite`` checks a 1-D array)."""
+    """value as a float64 array, every entry finite (``all_finite`` checks a 1-D array); bools,
+    strings and object arrays are refused, not read as numbers."""
     if type(value) is np.ndarray and value.dtype == np.float64:
         arr = value  # the common case in control loops: no conversion, no copy
     else:
-        if isinstance(value, (str, bytes, dict)) or _complex(value):
+        if _not_real(value):
             raise SolverInputError(f"{what}: expected real numbers, found {short_repr(value)}")
         try:
             arr = np.asarray(value, dtype=np.float64)
@@ -56,12 +85,28 @@ def as_float_array(value, what: str, all_finite) -> np.ndarray:
     return arr
 
 
+def beyond_bound(arr: np.ndarray, what: str, unit: str) -> SolverInputError | None:
+    """The error for a finite array with an entry beyond MAX_MAGNITUDE, or None."""
+    if arr.size <= 64:  # small: Python's max over a list is cheaper than numpy's reductions
+        values = arr.ravel().tolist()
+        big = max(map(abs, values)) if values else 0.0
+    else:
+        big = float(np.abs(arr).max())
+    if big <= MAX_MAGNITUDE:
+        return None
+    return SolverInputError(f"{what}: |value| {big:.6g} is beyond {MAX_MAGNITUDE:.0e}{unit} "
+                            "(a unit mistake?)")
+
+
 def joint_values(robot, q, what: str = "q") -> np.ndarray:
-    """(n,) C-contiguous joint values."""
+    """(n,) C-contiguous joint values, each within MAX_MAGNITUDE (rad or m)."""
     arr = as_float_array(q, what, robot.checks.all_finite)
     if arr.shape != (robot.dof,):
         raise SolverInputError(f"{what}: expected {robot.dof} joint values {robot.joint_names}, "
                                f"found shape {arr.shape}")
+    error = beyond_bound(arr, what, " rad or m")
+    if error is not None:
+        raise error
     return np.ascontiguousarray(arr)
 
 
@@ -73,6 +118,9 @@ def target_array(robot, target, batch: bool = False):
     (N, 4, 4) or (N, 3)."""
     what = "targets" if batch else "target"
     arr = np.ascontiguousarray(as_float_array(target, what, robot.checks.all_finite))
+    error = beyond_bound(arr, what, " m" if robot.task != "vector" else "")  # a pose's rotation part is within 1
+    if error is not None:
+        raise error
     item = arr.shape[1:] if batch else arr.shape  # the shape of one problem
     has_items = arr.ndim >= 1 or not batch
     mask = None
@@ -134,6 +182,9 @@ def start_array(robot, q0, count: int | None = None) -> np.ndarray:
         if arr.shape != (count, n):
             raise SolverInputError(f"q0: expected ({n},) or ({count}, {n}) joint values, found shape {arr.shape}")
         arr = np.ascontiguousarray(arr)
+        error = beyond_bound(arr, "q0", " rad or m")
+        if error is not None:
+            raise error
     rows = arr.reshape(-1, n)
     k, i = divmod(robot.checks.first_outside(rows, robot.lower, robot.upper, robot.continuous), n)
     if k >= 0:

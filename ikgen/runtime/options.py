@@ -10,6 +10,7 @@ Plain Python and numpy (no numba): a robot on a compiled twin starts without it.
 from __future__ import annotations
 
 import dataclasses
+import decimal
 import math
 import numbers
 
@@ -28,6 +29,10 @@ DEFAULT_MAX_ITER = {"newton": 100, "dls": 5000}
 DEFAULT_MAX_RESTARTS = {"newton": 0, "dls": 500}
 
 
+SEED_RANGE = (-2**63, 2**63 - 1)  # an int64; a negative seed is its two's complement (seed mod 2**64)
+MAX_ATTEMPTS = 100_000
+
+
 def is_real(value) -> bool:
     """A real number that is not a bool (True is not a tolerance)."""
     return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
@@ -36,6 +41,75 @@ def is_real(value) -> bool:
 def is_int(value) -> bool:
     """An integer that is not a bool."""
     return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
+
+
+# -- numeric options: every number a solve takes is checked and converted here, exactly once ------------
+def as_real(value) -> float | None:
+    """value as a float, or None when it is no real number: a bool, a string, None, a complex, or
+    an int / Fraction beyond the float range. A Fraction, a Decimal and numpy scalars convert
+    with one correct rounding, so the same value in any of these types gives the same float."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, decimal.Decimal)):
+        return None
+    try:
+        return float(value)
+    except (OverflowError, ValueError, TypeError):  # 10**400, Fraction(10**400), Decimal("sNaN")
+        return None
+
+
+def positive_real(name: str, value, expected: str = "a positive finite number", finite: bool = True) -> float:
+    """value as a float > 0 (and finite unless ``finite`` is False), else a SolverInputError
+    "name: expected <expected>, found <value>"."""
+    x = as_real(value)
+    if x is None or not x > 0 or (finite and not math.isfinite(x)):  # NaN fails x > 0
+        raise SolverInputError(f"{name}: expected {expected}, found {short_repr(value)}")
+    return x
+
+
+def bounded_int(name: str, value, low: int, high: int, expected: str | None = None) -> int:
+    """value as a Python int in [low, high] (a numpy integer is fine; a bool or a float is not)."""
+    if not is_int(value) or not low <= int(value) <= high:
+        raise SolverInputError(f"{name}: expected {expected or f'an integer from {low} to {high}'}, "
+                               f"found {short_repr(value)}")
+    return int(value)
+
+
+def check_seed(seed, name: str = "seed") -> int:
+    """A seed: an int64 (negative ones are valid: the loop reads a seed as seed mod 2**64)."""
+    return bounded_int(name, seed, *SEED_RANGE, expected="an integer (64-bit)")
+
+
+def offset_seed(seed: int, k: int) -> int:
+    """seed + k wrapped to an int64, as the batch kernel computes problem k's seed."""
+    return (seed + k - SEED_RANGE[0]) % 2**64 + SEED_RANGE[0]
+
+
+def seed_rng(seed: int) -> np.random.Generator:
+    """numpy's Generator for a checked seed (numpy takes no negative seeds: seed mod 2**64); the
+    same stream as ``np.random.default_rng(seed)`` for seed >= 0."""
+    return np.random.default_rng(check_seed(seed) % 2**64)
+
+
+def check_threads(threads, limit: int) -> int | None:
+    """ik_batch's thread count: None (all) or an integer from 1 to ``limit``."""
+    return None if threads is None else bounded_int("threads", threads, 1, limit)
+
+
+def check_max_step(max_step) -> float:
+    """ik_path's jump threshold (rad or m): a positive number (inf: report restarts only)."""
+    return positive_real("max_step", max_step, "a positive number", finite=False)
+
+
+def check_attempts(attempts) -> int:
+    """ik_all's number of random starts."""
+    return bounded_int("attempts", attempts, 1, MAX_ATTEMPTS)
+
+
+def check_distinct_tol(distinct_tol) -> float:
+    """ik_all's distinctness threshold: a finite number >= 0 (rad or m)."""
+    x = as_real(distinct_tol)
+    if x is None or not (math.isfinite(x) and x >= 0):
+        raise SolverInputError(f"distinct_tol: expected a non-negative finite number, found {short_repr(distinct_tol)}")
+    return x
 
 
 def _numpy_all_finite(values) -> bool:
@@ -95,34 +169,29 @@ class IKOptions:
                                    + (did_you_mean(method, METHODS) if isinstance(method, str) else ""))
         if not isinstance(frame, str) or frame not in FRAMES:
             raise SolverInputError(f"frame: {short_repr(frame)} is not one of: {', '.join(FRAMES)}")
+        set_field = object.__setattr__  # frozen: the normalised values are written once, here
         for name in ("tol", "damping", "step_max"):
+            set_field(self, name, positive_real(name, getattr(self, name)))
+        if self.timeout is not None:
+            set_field(self, "timeout", positive_real("timeout", self.timeout, "a positive number of seconds or None"))
+        for name in ("max_iter", "max_restarts", "attempt_iter"):
             value = getattr(self, name)
-            if not (is_real(value) and math.isfinite(value) and value > 0):
-                raise SolverInputError(f"{name}: expected a positive finite number, found {short_repr(value)}")
-        timeout = self.timeout
-        if timeout is not None and not (is_real(timeout) and math.isfinite(timeout) and timeout > 0):
-            raise SolverInputError(f"timeout: expected a positive number of seconds or None, "
-                                   f"found {short_repr(timeout)}")
+            if value is not None or name == "attempt_iter":
+                set_field(self, name, bounded_int(name, value, 0, MAX_ITER))
         max_iter, max_restarts = self.resolved_max_iter, self.resolved_max_restarts
-        for name, value in (("max_iter", max_iter), ("max_restarts", max_restarts),
-                            ("attempt_iter", self.attempt_iter)):
-            if not is_int(value) or not 0 <= value <= MAX_ITER:
-                raise SolverInputError(f"{name}: expected an integer from 0 to {MAX_ITER}, found {short_repr(value)}")
-        if not is_int(self.seed) or not -2**63 <= self.seed < 2**63:
-            raise SolverInputError(f"seed: expected an integer (64-bit), found {short_repr(self.seed)}")
-        for name in ("start_table", "closed_form"):
+        set_field(self, "seed", check_seed(self.seed))
+        for name in ("start_table", "closed_form", "history"):
             value = getattr(self, name)
             if not isinstance(value, (bool, np.bool_)):
                 raise SolverInputError(f"{name}: expected True or False, found {short_repr(value)}")
-        history = bool(self.history)
+            set_field(self, name, bool(value))
+        history = self.history
         if history and max_iter + max_restarts + 1 > MAX_HISTORY_ROWS:
             raise SolverInputError(f"history: max_iter + max_restarts is {max_iter + max_restarts}; at most "
                                    f"{MAX_HISTORY_ROWS - 1} with history=True (lower max_iter)")
         weights = self.weights
         if weights is not None:
             weights = _frozen(as_float_array(weights, "weights", _numpy_all_finite).tolist())
-        set_field = object.__setattr__  # frozen: the normalised values are written once, here
-        set_field(self, "history", history)
         set_field(self, "weights", weights)
         set_field(self, "_hash", hash(self._values()))
 

@@ -122,11 +122,16 @@ class Robot:
         return out
 
     def within_limits(self, q) -> bool:
-        q = np.asarray(q, dtype=float)
+        """True when every joint of q (n,) is within its limits (continuous joints always are)."""
+        q = joint_values(self, q)
         return bool(np.all(self.continuous | ((q >= self.lower) & (q <= self.upper))))
 
     def random_q(self, rng) -> np.ndarray:
-        """A configuration drawn uniformly within the limits (continuous joints in [-pi, pi))."""
+        """A configuration drawn uniformly within the limits (continuous joints in [-pi, pi));
+        rng: a numpy Generator (``np.random.default_rng(seed)``)."""
+        if not isinstance(rng, np.random.Generator):
+            raise SolverInputError(f"rng: expected a numpy Generator (np.random.default_rng(seed)), "
+                                   f"found {short_repr(rng)}")
         return rng.uniform(self.lower, self.upper)
 
     # -- options -----------------------------------------------------------------------------------

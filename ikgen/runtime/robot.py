@@ -17,7 +17,8 @@ from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
 from ikgen.runtime import codes
 from ikgen.runtime.inputs import joint_values, module_checks, start_array, target_array, task_weights
-from ikgen.runtime.options import DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, is_int, is_real, merged
+from ikgen.runtime.options import (DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, check_attempts, check_distinct_tol,
+                                   check_max_step, check_threads, merged, offset_seed, seed_rng)
 from ikgen.runtime.results import BatchResult, IKResult, PathResult
 
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
@@ -275,10 +276,8 @@ class Robot:
             import numba  # the batch solver is numba's parallel code, also for a compiled twin
 
             previous = numba.get_num_threads()
+            threads = check_threads(threads, numba.config.NUMBA_NUM_THREADS)
             if threads is not None:
-                if not is_int(threads) or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
-                    raise SolverInputError(f"threads: expected an integer from 1 to "
-                                           f"{numba.config.NUMBA_NUM_THREADS}, found {short_repr(threads)}")
                 numba.set_num_threads(threads)
             try:
                 step = 4096 if progress else count
@@ -287,7 +286,7 @@ class Robot:
                         progress(start, count)
                     stop = min(start + step, count)
                     chunk = iparams.copy()
-                    chunk[3] = iparams[3] + start  # problem i still seeds with seed + i
+                    chunk[3] = offset_seed(int(iparams[3]), start)  # problem i still seeds with seed + i
                     self.module.solve_batch_into(target_arr[start:stop], q0_arr[start:stop], params, chunk,
                                                  q_out[start:stop], info[start:stop])
                 if progress:
@@ -306,8 +305,7 @@ class Robot:
         Continuous joints are unwrapped, so their values never jump by 2 pi. options / keywords as
         for :meth:`ik`, except timeout and history (not used here); the warm first try of each
         step uses neither the start table nor its restarts."""
-        if not (is_real(max_step) and max_step > 0):
-            raise SolverInputError(f"max_step: expected a positive number, found {short_repr(max_step)}")
+        max_step = check_max_step(max_step)
         params, iparams, _ = self._pack(_without_timeout(merged(options, changes, "ik_path", _BATCH_OPTIONS)))
         target_arr, params = self._with_target(params, targets, batch=True)
         previous = start_array(self, q0)
@@ -326,7 +324,7 @@ class Robot:
             self._solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
             restarted = self._info[0] != _CONVERGED
             if restarted:
-                iparams[3] = seed + k
+                iparams[3] = offset_seed(seed, k)
                 self._solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
             info[k] = self._info
             # continuous joints: the representative nearest the previous value
@@ -350,8 +348,7 @@ class Robot:
         step_max 3.0). Revolute joints are compared modulo 2 pi (q and q + 2 pi are one
         configuration of the arm); two solutions are distinct when some joint differs by more
         than ``distinct_tol``."""
-        if not is_int(attempts) or not 1 <= attempts <= 100_000:
-            raise SolverInputError(f"attempts: expected an integer from 1 to 100000, found {short_repr(attempts)}")
+        attempts, distinct_tol = check_attempts(attempts), check_distinct_tol(distinct_tol)
         given = merged(options, changes, "ik_all", _ALL_OPTIONS)
         each = IKOptions(method="dls", tol=given.tol, max_iter=100 if given.max_iter is None else given.max_iter,
                          max_restarts=0, seed=given.seed, weights=given.weights, frame=given.frame, damping=0.1,
@@ -359,7 +356,7 @@ class Robot:
         params, iparams, _ = self._pack(each)
         target_arr, params = self._with_target(params, target)
         w = params[4:]  # with the mask of a position-only target
-        rng = np.random.default_rng(given.seed)
+        rng = seed_rng(given.seed)
         starts = np.array([self.random_q(rng) for _ in range(attempts)])
         q_out = np.empty((attempts, self.dof))
         info = np.empty((attempts, 8))

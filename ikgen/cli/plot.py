@@ -5,6 +5,9 @@ import argparse
 
 import ikgen
 from ikgen.cli.args import add_chain_flags, number
+from ikgen.runtime.options import check_seed
+
+MAX_SAMPLES = 10_000_000  # a workspace picture needs thousands; more is a typo (and minutes of sampling)
 
 EPILOG_PLOT = """draws one configuration: links, joints, the base (black square) and, with --target, the
 target (red star; pose robots: its position X Y Z). Needs matplotlib: pip install 'ikgen[plot]'.
@@ -48,7 +51,12 @@ def run_plot(args) -> int:
     if len(args.q) != robot.dof:
         raise ikgen.SolverInputError(f"--q: robot '{robot.name}' has {robot.dof} joints {robot.joint_names}, "
                                      f"found {len(args.q)} values")
-    plot.save(plot.configuration_figure(robot, args.q, target=args.target), args.out)
+    try:
+        figure = plot.configuration_figure(robot, args.q, target=args.target)
+    except ikgen.SolverInputError as exc:  # name the flag: "q: ..." is "--q: ..." here
+        name, sep, rest = str(exc).partition(": ")
+        raise ikgen.SolverInputError(f"--{name}: {rest}" if sep and name in ("q", "target") else str(exc)) from None
+    plot.save(figure, args.out)
     print(f"wrote {args.out}")
     return 0
 
@@ -60,9 +68,12 @@ def run_workspace(args) -> int:
     plot.check_path(args.out)
     if args.samples < 1:
         raise ikgen.SolverInputError(f"--samples: expected a positive integer, found {args.samples}")
+    if args.samples > MAX_SAMPLES:
+        raise ikgen.SolverInputError(f"--samples: at most {MAX_SAMPLES} configurations, found {args.samples}")
+    seed = check_seed(args.seed, "--seed") % 2**64  # numpy's seeds are unsigned: -1 is 2**64 - 1, as in solve
     robot = ikgen.load(args.file, base=args.base, tip=args.tip)
     with Progress("sampling", enabled=not args.quiet) as progress:
-        fig = plot.workspace_figure(robot, n=args.samples, seed=args.seed, progress=progress)
+        fig = plot.workspace_figure(robot, n=args.samples, seed=seed, progress=progress)
     plot.save(fig, args.out)
     if not args.quiet:
         print(f"wrote {args.out} ({args.samples} configurations of {robot.name})")

@@ -7,6 +7,7 @@ import json
 
 import ikgen
 from ikgen.cli.args import add_chain_flags, number
+from ikgen.runtime.options import check_attempts
 
 EPILOG = """targets:
   vector robots (FK-expression form): --target with one value per task coordinate
@@ -117,6 +118,11 @@ def run(args) -> int:
                 plot.check_path(path)
         if args.animate:
             plot.check_path(args.animate, gif=True)
+    try:  # every number flag is checked before the robot loads (which may compile for a while)
+        options = options_from_args(args, history=bool(pictures))
+        check_attempts(args.attempts)
+    except ikgen.SolverInputError as exc:
+        raise _with_flag(exc, args) from None
     if args.compiled:
         from ikgen.cli.compile import load_compiled
 
@@ -128,13 +134,11 @@ def run(args) -> int:
         if args.all:
             if pictures:
                 raise ikgen.SolverInputError("--all: pictures show one solve; drop --plot/--animate or --all")
-            solutions = robot.ik_all(target, attempts=args.attempts, tol=args.tol, seed=args.seed)
+            solutions = robot.ik_all(target, attempts=args.attempts, tol=options.tol, seed=options.seed)
             return _print_all(robot, solutions, args.json)
-        result = robot.ik(target, q0=args.guess, options=options_from_args(args, history=bool(pictures)))
+        result = robot.ik(target, q0=args.guess, options=options)
     except ikgen.SolverInputError as exc:
-        name, sep, rest = str(exc).partition(": ")
-        flag = FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))
-        raise ikgen.SolverInputError(f"{flag}: {rest}" if sep and flag else str(exc)) from None
+        raise _with_flag(exc, args) from None
     written = []
     if args.plot:
         written.append(plot.save(plot.solve_figure(result, robot, target, tol=args.tol), args.plot))
@@ -156,6 +160,13 @@ def run(args) -> int:
         for path in written:
             print(f"wrote {path}")
     return 0 if result.converged else 1
+
+
+def _with_flag(exc, args) -> ikgen.SolverInputError:
+    """The error with the Python argument it names ("tol: ...") replaced by its flag ("--tol: ...")."""
+    name, sep, rest = str(exc).partition(": ")
+    flag = FLAGS.get(name) or ("target" == name and ("--matrix" if args.matrix is not None else "--target"))
+    return ikgen.SolverInputError(f"{flag}: {rest}" if sep and flag else str(exc))
 
 
 def _print_all(robot, solutions, as_json) -> int:

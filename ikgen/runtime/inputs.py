@@ -50,7 +50,7 @@ def _complex(value) -> bool:
         return False
 
 
-def _not_real(value) -> bool:
+def not_real(value) -> bool:
     """True for what float64 conversion would silently reinterpret or misread: strings, bytes,
     dicts, complex values, and arrays (or lists) of bools, objects or strings."""
     if isinstance(value, (str, bytes, dict)) or _complex(value):
@@ -74,7 +74,7 @@ def as_float_array(value, what: str, all_finite) -> np.ndarray:
     if type(value) is np.ndarray and value.dtype == np.float64:
         arr = value  # the common case in control loops: no conversion, no copy
     else:
-        if _not_real(value):
+        if not_real(value):
             raise SolverInputError(f"{what}: expected real numbers, found {short_repr(value)}")
         try:
             arr = np.asarray(value, dtype=np.float64)

@@ -10,25 +10,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
+from ikgen.runtime.inputs import not_real
 from ikgen.runtime.rotations import quat_to_matrix, rpy_to_matrix
 
 
-def _complex(value) -> bool:
-    """True for complex input (np.asarray(..., float64) would silently drop the imaginary part)."""
-    try:
-        return bool(np.iscomplexobj(value))
-    except (TypeError, ValueError):  # ragged lists: the float conversion reports them
-        return False
-
-
 def _vec(values, n, what):
-    if isinstance(values, (str, bytes, dict)) or _complex(values):
-        raise SolverInputError(f"{what}: expected {n} real numbers, found {values!r}"[:200])
+    if not_real(values):
+        raise SolverInputError(f"{what}: expected {n} real numbers, found {short_repr(values)}")
     try:
         arr = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise SolverInputError(f"{what}: expected {n} numbers, found {values!r}") from None
+    except (TypeError, ValueError, OverflowError):
+        raise SolverInputError(f"{what}: expected {n} numbers, found {short_repr(values)}") from None
     if arr.shape != (n,):
         raise SolverInputError(f"{what}: expected {n} numbers, found shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -56,12 +50,12 @@ def pose(position, quat_xyzw=None, quat_wxyz=None, rpy=None, matrix=None) -> np.
     elif rpy is not None:
         T[:3, :3] = rpy_to_matrix(*_vec(rpy, 3, "rpy"))
     elif matrix is not None:
-        if isinstance(matrix, (str, bytes, dict)) or _complex(matrix):
-            raise SolverInputError(f"matrix: expected a (3, 3) rotation of real numbers, found {matrix!r}"[:200])
+        if not_real(matrix):
+            raise SolverInputError(f"matrix: expected a (3, 3) rotation of real numbers, found {short_repr(matrix)}")
         try:
             R = np.asarray(matrix, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise SolverInputError(f"matrix: expected a (3, 3) rotation of numbers, found {matrix!r}"[:200]) from None
+        except (TypeError, ValueError, OverflowError):
+            raise SolverInputError(f"matrix: expected a (3, 3) rotation of numbers, found {short_repr(matrix)}") from None
         if R.shape != (3, 3) or not np.all(np.isfinite(R)):
             raise SolverInputError(f"matrix: expected a finite (3, 3) rotation, found shape {R.shape}")
         deviation = float(np.abs(R.T @ R - np.eye(3)).max())

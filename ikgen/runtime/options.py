@@ -253,6 +253,13 @@ def unknown_option(name: str, caller: str, accepted=OPTION_NAMES) -> SolverInput
                             f"options: {', '.join(accepted)}")
 
 
+def keyword_items(changes: dict) -> tuple:
+    """The keywords of a call as a memo key: ((name, type, value), ...). The type is part of the
+    key because equal values of different types are different requests: True == 1 == 1.0, but
+    max_iter=True and seed=3.0 are refused while max_iter=1 and seed=3 are not."""
+    return tuple((name, type(value), value) for name, value in changes.items())
+
+
 def merged(options, changes: dict, caller: str, accepted=OPTION_NAMES) -> IKOptions:
     """``options`` (None: the defaults) with the keyword shorthand ``changes`` applied, checking
     that ``caller`` takes each keyword."""

@@ -18,7 +18,7 @@ from ikgen.errors import SolverInputError
 from ikgen.runtime import codes
 from ikgen.runtime.inputs import joint_values, module_checks, start_array, target_array, task_weights
 from ikgen.runtime.options import (DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, check_attempts, check_distinct_tol,
-                                   check_max_step, check_threads, merged, offset_seed, seed_rng)
+                                   check_max_step, check_threads, keyword_items, merged, offset_seed, seed_rng)
 from ikgen.runtime.results import BatchResult, IKResult, PathResult
 
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
@@ -81,7 +81,7 @@ class Robot:
         self._packed = {}
         self._default = self._pack(DEFAULT_OPTIONS)
         self._last_options = (DEFAULT_OPTIONS, *self._default)  # ik's last options object, packed
-        self._last_keywords = (None, {}, *self._default)  # ik's last options and keywords, packed
+        self._last_keywords = (None, (), *self._default)  # ik's last options and keywords, packed
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
@@ -163,7 +163,7 @@ class Robot:
                 return self._default
             key = options
         else:
-            key = (options, *changes.items())
+            key = (options, *keyword_items(changes))
         try:
             return self._packed[key]
         except (KeyError, TypeError):
@@ -208,17 +208,17 @@ class Robot:
         # attribute (read and replaced as a whole, so threads see a matching pair) and recognised
         # without building a memo key; any others come from the memo.
         if changes:
-            last = self._last_keywords
+            last, items = self._last_keywords, keyword_items(changes)
             try:
-                same = last[0] is options and last[1] == changes
-            except ValueError:  # an array value (e.g. weights) compared with another one
+                same = last[0] is options and last[1] == items
+            except (ArithmeticError, TypeError, ValueError):  # arrays (e.g. weights), Decimal('sNaN'): no match
                 same = False
             if same:
                 _, _, params, iparams, history = last
             else:
                 params, iparams, history = self._packed_for(options, changes)
                 if _hashable(changes):  # an array or a list could change in place before the next call
-                    self._last_keywords = (options, changes, params, iparams, history)
+                    self._last_keywords = (options, items, params, iparams, history)
         elif options is None:
             params, iparams, history = self._default
         else:

@@ -50,6 +50,13 @@ def _complex(value) -> bool:
         return False
 
 
+def describe(value) -> str:
+    """How a message quotes a value it refuses: one line (an array's repr spans several)."""
+    if isinstance(value, np.ndarray):
+        return f"an array of dtype {value.dtype} and shape {value.shape}"
+    return short_repr(value)
+
+
 def not_real(value) -> bool:
     """True for what float64 conversion would silently reinterpret or misread: strings, bytes,
     dicts, complex values, and arrays (or lists) of bools, objects or strings."""
@@ -64,7 +71,16 @@ def not_real(value) -> bool:
             kind = np.asarray(value).dtype.kind  # a list of bools is a bool array
         except (TypeError, ValueError, OverflowError):  # ragged lists: the float conversion reports them
             return False
-        return kind in "bUSc"  # 'O' (Fractions, ints beyond 64 bits, mixed) converts one by one
+        return kind in "bUSc" or _holds_bool(value)  # 'O' (Fractions, big ints) converts one by one
+    return False
+
+
+def _holds_bool(values) -> bool:
+    """True when a (nested) list or tuple holds a bool among numbers: numpy reads [0, True] as
+    [0, 1] and [0.5, True] as [0.5, 1.0]."""
+    for v in values:
+        if isinstance(v, (bool, np.bool_)) or (isinstance(v, (list, tuple)) and _holds_bool(v)):
+            return True
     return False
 
 
@@ -75,11 +91,11 @@ def as_float_array(value, what: str, all_finite) -> np.ndarray:
         arr = value  # the common case in control loops: no conversion, no copy
     else:
         if not_real(value):
-            raise SolverInputError(f"{what}: expected real numbers, found {short_repr(value)}")
+            raise SolverInputError(f"{what}: expected real numbers, found {describe(value)}")
         try:
             arr = np.asarray(value, dtype=np.float64)
         except (TypeError, ValueError, OverflowError):
-            raise SolverInputError(f"{what}: expected numbers, found {short_repr(value)}") from None
+            raise SolverInputError(f"{what}: expected numbers, found {describe(value)}") from None
     if not all_finite(arr.ravel()):  # ravel: C-contiguous (a compiled twin reads it unchecked)
         raise SolverInputError(f"{what}: every entry must be finite, found {short_repr(arr.tolist())}")
     return arr

@@ -10,19 +10,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
-from ikgen.runtime.inputs import not_real
+from ikgen.runtime.inputs import describe, not_real
 from ikgen.runtime.rotations import quat_to_matrix, rpy_to_matrix
 
 
 def _vec(values, n, what):
     if not_real(values):
-        raise SolverInputError(f"{what}: expected {n} real numbers, found {short_repr(values)}")
+        raise SolverInputError(f"{what}: expected {n} real numbers, found {describe(values)}")
     try:
         arr = np.asarray(values, dtype=np.float64)
     except (TypeError, ValueError, OverflowError):
-        raise SolverInputError(f"{what}: expected {n} numbers, found {short_repr(values)}") from None
+        raise SolverInputError(f"{what}: expected {n} numbers, found {describe(values)}") from None
     if arr.shape != (n,):
         raise SolverInputError(f"{what}: expected {n} numbers, found shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
@@ -51,11 +50,11 @@ def pose(position, quat_xyzw=None, quat_wxyz=None, rpy=None, matrix=None) -> np.
         T[:3, :3] = rpy_to_matrix(*_vec(rpy, 3, "rpy"))
     elif matrix is not None:
         if not_real(matrix):
-            raise SolverInputError(f"matrix: expected a (3, 3) rotation of real numbers, found {short_repr(matrix)}")
+            raise SolverInputError(f"matrix: expected a (3, 3) rotation of real numbers, found {describe(matrix)}")
         try:
             R = np.asarray(matrix, dtype=np.float64)
         except (TypeError, ValueError, OverflowError):
-            raise SolverInputError(f"matrix: expected a (3, 3) rotation of numbers, found {short_repr(matrix)}") from None
+            raise SolverInputError(f"matrix: expected a (3, 3) rotation of numbers, found {describe(matrix)}") from None
         if R.shape != (3, 3) or not np.all(np.isfinite(R)):
             raise SolverInputError(f"matrix: expected a finite (3, 3) rotation, found shape {R.shape}")
         deviation = float(np.abs(R.T @ R - np.eye(3)).max())

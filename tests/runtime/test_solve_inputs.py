@@ -376,3 +376,101 @@ def test_nan_fk_is_not_converged(tmp_path):
     assert np.all(np.isfinite(r.q))
     if r.converged:  # a restart may land in a >= 0: then the answer must be real
         assert abs(math.sqrt(r.q[0]) - 1.0) < 1e-10
+
+
+# -- what is not a number is not read as one; finite inputs give finite outputs ---------------------
+NOT_NUMBERS = [("string", "1 1"), ("bytes", b"\x01\x01"), ("bool-list", [True, False]),
+               ("bool-array", np.array([True, True])), ("object-array", np.array([1.0, 1.0], dtype=object)),
+               ("string-array", np.array(["1", "1"])), ("dict", {"x": 1.0, "y": 1.0}), ("none", None),
+               ("huge-int", [10 ** 400, 0]), ("complex", np.array([1 + 0j, 1]))]
+
+
+@pytest.mark.parametrize("label,value", NOT_NUMBERS, ids=[label for label, _ in NOT_NUMBERS])
+def test_what_is_not_a_real_number_is_refused_everywhere(planar2r, label, value):
+    """A target, a start, joint values and weights given as strings, bytes, bools or objects are
+    refused naming the argument, never silently read as 0/1 or raised as a numpy error."""
+    calls = {"target": lambda: planar2r.ik(value), "q0": lambda: planar2r.ik([1.0, 1.0], value),
+             "q": lambda: planar2r.fk(value), "weights": lambda: planar2r.ik([1.0, 1.0], weights=value)}
+    for name, call in calls.items():
+        if name == "weights" and value is None:
+            continue  # weights=None: all ones
+        if name == "q0" and value is None:
+            continue  # q0=None: mid-limits
+        with pytest.raises(SolverInputError) as info:
+            call()
+        assert str(info.value).startswith(name + ":") and "\n" not in str(info.value), str(info.value)
+    with pytest.raises(SolverInputError, match="^targets:"):
+        planar2r.ik_batch(np.array([value, value]) if isinstance(value, np.ndarray) else [value, value])
+    with pytest.raises(SolverInputError, match="^q:"):
+        planar2r.within_limits(value)
+
+
+def test_within_limits_and_random_q_check_their_arguments(planar2r, ur5):
+    assert planar2r.within_limits([0.1, 0.2]) is True
+    assert ur5.within_limits([0.0, 0.0, 7.0, 0.0, 0.0, 0.0]) is False
+    for bad in ([0.1], [[0.1, 0.2]], [0.1, float("nan")], "ab", [1e300, 0.0]):
+        with pytest.raises(SolverInputError, match="^q: "):
+            planar2r.within_limits(bad)
+    rng = np.random.default_rng(3)
+    q = planar2r.random_q(rng)
+    assert q.shape == (2,) and planar2r.within_limits(q)
+    for bad in (None, 3, np.random.RandomState(3), "rng"):
+        with pytest.raises(SolverInputError, match="^rng: expected a numpy Generator"):
+            planar2r.random_q(bad)
+
+
+@pytest.mark.parametrize("q", [[1e300, 0.0], [1e7, 1.0], [-2e6, 0.0]])
+def test_fk_at_extreme_joint_values_is_refused(planar2r, q):
+    """Joint values beyond 1e6 rad or m are a unit mistake; FK refuses them (sin/cos of 1e300 is
+    finite but meaningless, and a prismatic joint that far overflows squares downstream)."""
+    for call in (planar2r.fk, planar2r.jacobian, planar2r.points):
+        with pytest.raises(SolverInputError, match=r"^q: \|value\| .* is beyond 1e\+06 rad or m"):
+            call(q)
+    assert np.all(np.isfinite(planar2r.fk([1e6, -1e6])))  # the bound itself is accepted: finite
+
+
+@pytest.mark.parametrize("far", [1e160, 1e7, 1e300])
+def test_an_astronomically_far_target_is_refused_not_inf(planar2r, ur5, far):
+    """Targets beyond 1e6 m are refused at the input check (the squares of 1e160 overflow the
+    loop's error norms to inf); a target at the bound gives a finite error and converged=False."""
+    cases = [(planar2r, [far, 0.0]), (ur5, [far, 0.0, 0.0]), (ur5, pose([0.0, far, 0.0]).tolist())]
+    for robot, target in cases:
+        with pytest.raises(SolverInputError, match=r"^target: \|value\| .* is beyond 1e\+06"):
+            robot.ik(target)
+        with pytest.raises(SolverInputError, match=r"^targets: \|value\| .* is beyond 1e\+06"):
+            robot.ik_path(np.array([target]), robot.default_q0)
+    for robot, target in [(planar2r, [1e6, 0.0]), (ur5, [1e6, 0.0, 0.0])]:
+        r = robot.ik(target, max_iter=40, max_restarts=1)
+        assert_finite_result(r, robot, 40)
+        assert not r.converged and r.error >= 1e6 - 2  # both arms reach at most 2 m
+
+
+def test_a_far_target_on_the_array_fast_path_is_not_reported_as_inf(ur5):
+    """A C-contiguous float64 pose goes straight to the jitted call; where its distance overflows
+    the error norms, the facade refuses it as the checked path does."""
+    T = np.eye(4)
+    T[0, 3] = 1e160
+    with pytest.raises(SolverInputError, match=r"^target: \|value\| .* is beyond 1e\+06"):
+        ur5.ik(T, max_iter=20, max_restarts=0)
+
+
+BAD_BUILDER_VALUES = [("position", dict(position=[True, False, True])), ("position", dict(position=[10 ** 400, 0, 0])),
+                      ("position", dict(position=np.array([0.1, 0.2, 0.3], dtype=object))),
+                      ("position", dict(position=b"abc")), ("rpy", dict(rpy=np.array([True, False, False]))),
+                      ("quat_xyzw", dict(quat_xyzw=[0, 0, 0, True])), ("matrix", dict(matrix=np.eye(3, dtype=bool))),
+                      ("matrix", dict(matrix=[[10 ** 400, 0, 0], [0, 1, 0], [0, 0, 1]]))]
+
+
+@pytest.mark.parametrize("argument,kwargs", BAD_BUILDER_VALUES, ids=[str(i) for i in range(len(BAD_BUILDER_VALUES))])
+def test_pose_builders_refuse_what_is_not_a_number(argument, kwargs):
+    kwargs = dict(kwargs)
+    position = kwargs.pop("position", [0.3, 0.2, 0.4])
+    with pytest.raises(SolverInputError) as info:
+        pose(position, **kwargs)
+    assert str(info.value).startswith(argument + ":") and "\n" not in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("value", [[1.0, True], [[1.0, 1.0], [0.5, np.True_]], (0, False)])
+def test_a_bool_among_numbers_is_refused(planar2r, value):
+    with pytest.raises(SolverInputError, match="^targets?: expected real numbers"):
+        planar2r.ik_batch(value) if isinstance(value[0], list) else planar2r.ik(value)

@@ -24,6 +24,7 @@ from ikgen.runtime.results import BatchResult, IKResult, PathResult
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
 _INVALID = float(codes.INVALID)
 _CONVERGED = float(codes.CONVERGED)
+_NONFINITE = float(codes.NONFINITE)
 # what each many-problem method takes of the options as keywords (the others do not apply there)
 _BATCH_OPTIONS = tuple(name for name in OPTION_NAMES if name not in ("timeout", "history"))
 _ALL_OPTIONS = ("tol", "weights", "frame", "seed", "max_iter")
@@ -252,6 +253,8 @@ class Robot:
             target_array(self, target)
             start_array(self, q0)
             raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
+        if info[0] == _NONFINITE and target_arr is target:  # fast path: a target beyond the bound overflows
+            target_array(self, target)                       # the error norms; refuse it as the checked path does
         if history:
             k = int(info[6])
             return IKResult(q_out, info, hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())

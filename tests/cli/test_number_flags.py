@@ -1,0 +1,42 @@
+"""The CLI's number flags, through a real `python -m ikgen` process: a negative seed is a valid
+64-bit seed as in the API, and a bad value is one line naming the flag with exit 2, before the
+robot loads."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from tests.helpers import ROOT
+
+
+def ikgen_process(*words):
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env.setdefault("IKGEN_CACHE_DIR", "/tmp/ikgen-cache-tests")
+    return subprocess.run([sys.executable, "-m", "ikgen", *words], cwd=ROOT, env=env, capture_output=True,
+                          text=True, timeout=300)
+
+
+@pytest.mark.parametrize("flag,value,expected", [
+    ("--max-iter", "99999999999999999999999", "--max-iter: expected an integer from 0 to 10000000, found "
+                                              "99999999999999999999999"),
+    ("--restarts", "-3", "--restarts: expected an integer from 0 to 10000000, found -3"),
+    ("--tol", "nan", "--tol: expected a positive finite number, found nan"),
+    ("--timeout", "-1", "--timeout: expected a positive number of seconds or None, found -1.0"),
+    ("--attempts", "0", "--attempts: expected an integer from 1 to 100000, found 0"),
+])
+def test_a_bad_number_flag_in_a_real_process(flag, value, expected):
+    proc = ikgen_process("solve", "robots/planar2r.yaml", "--target", "1", "1", flag, value)
+    assert proc.returncode == 2 and proc.stdout == "", proc.stderr
+    assert proc.stderr.splitlines() == ["ikgen: error: " + expected]
+
+
+def test_a_negative_seed_solves_in_a_real_process(planar2r):
+    proc = ikgen_process("solve", "generated/planar2r.py", "--target", "1", "1", "--seed", "-1", "--json")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["q"] == planar2r.ik([1.0, 1.0], seed=-1).q.tolist()
+    proc = ikgen_process("solve", "generated/planar2r.py", "--target", "1", "1", "--seed", "-1", "--all", "--json")
+    assert proc.returncode == 0 and json.loads(proc.stdout)["count"] == 2, proc.stderr

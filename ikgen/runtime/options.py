@@ -123,13 +123,17 @@ def _frozen(value):
 
 @dataclasses.dataclass(frozen=True, slots=True, kw_only=True)
 class IKOptions:
-    """How to solve fk(q) = target. Every field is validated when the object is made.
+    """How to solve fk(q) = target. Every field is validated when the object is made, and each
+    number converted once: any real type (int, float, Fraction, Decimal, numpy scalars) becomes
+    one float, any integer type one int; bools, strings, NaN, inf and ints beyond the range are
+    refused naming the field, so equal values of any type give equal options and answers.
 
     method: "dls" (damped least squares) or "newton" (the lecture: q += J^-1 dmu).
     tol: on every |dmu_i| (vector tasks) or on the position (m) and rotation (rad) error norms
     (pose tasks). max_iter: total iterations over all starts (None: newton 100, dls 5000).
     max_restarts: restarts after a failed start (None: newton 0, dls 500): the start table's next
-    nearest rows, then random draws within limits, reproducible through seed (a 64-bit integer).
+    nearest rows, then random draws within limits, reproducible through seed (a 64-bit integer;
+    a negative one is valid and read mod 2**64).
     weights: None or (m,) non-negative per-component weights, 0 masks a component (stored as a
     tuple of floats; the length is checked against the robot's task when packed for it).
     frame: "base" or "tool", the frame of the pose error (and of the weights).

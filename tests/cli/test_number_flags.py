@@ -40,3 +40,28 @@ def test_a_negative_seed_solves_in_a_real_process(planar2r):
     assert json.loads(proc.stdout)["q"] == planar2r.ik([1.0, 1.0], seed=-1).q.tolist()
     proc = ikgen_process("solve", "generated/planar2r.py", "--target", "1", "1", "--seed", "-1", "--all", "--json")
     assert proc.returncode == 0 and json.loads(proc.stdout)["count"] == 2, proc.stderr
+
+
+@pytest.mark.parametrize("words,expected", [
+    (["--target", "1e160", "0"], "--target: |value| 1e+160 is beyond 1e+06"),
+    (["--target", "1", "1", "--guess", "1e300", "0"], "--guess: |value| 1e+300 is beyond 1e+06 rad or m"),
+    (["--target", "1", "1", "--seed", "9223372036854775808"], "--seed: expected an integer (64-bit)"),
+])
+def test_far_values_are_one_line_naming_the_flag(capsys, monkeypatch, words, expected):
+    from ikgen import cli
+
+    monkeypatch.chdir(ROOT)
+    code = cli.main(["solve", "generated/planar2r.py", *words])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == "" and err.splitlines() == [err.strip()], err
+    assert err.startswith("ikgen: error: " + expected), err
+
+
+def test_plot_names_the_q_flag_for_far_joint_values(capsys, monkeypatch, tmp_path):
+    pytest.importorskip("matplotlib")
+    from ikgen import cli
+
+    monkeypatch.chdir(ROOT)
+    code = cli.main(["plot", "generated/planar2r.py", "--q", "1e300", "0", "--out", str(tmp_path / "a.png")])
+    out, err = capsys.readouterr()
+    assert code == 2 and err.startswith("ikgen: error: --q: |value| 1e+300 is beyond 1e+06"), err

@@ -26,6 +26,15 @@ def number(text: str) -> float:
 
 number.__name__ = "float"  # argparse names the type in its messages ("invalid float value")
 
+
+def integer(text: str) -> int:
+    """An integer argument (any size: the option's own check says what range it takes); a bad one
+    is quoted clipped, so a 5000-digit typo is still a short line."""
+    try:
+        return int(text)
+    except ValueError:  # not an integer, or more digits than Python converts (sys.get_int_max_str_digits)
+        raise argparse.ArgumentTypeError(f"invalid int value: {clip(repr(text), 40)}") from None
+
 # A value of a number flag may start with '-' ("-pi/2", "-1e-3"); argparse takes such a word for an
 # option unless it matches this (its own pattern knows only "-1" and "-1.5").
 NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|\(|pi\b|(sin|cos|tan|asin|acos|atan|atan2|sqrt|exp|log)\()")

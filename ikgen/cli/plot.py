@@ -4,7 +4,8 @@ from __future__ import annotations
 import argparse
 
 import ikgen
-from ikgen.cli.args import add_chain_flags, number
+from ikgen._text import short_repr
+from ikgen.cli.args import add_chain_flags, integer, number
 from ikgen.runtime.options import check_seed
 
 MAX_SAMPLES = 10_000_000  # a workspace picture needs thousands; more is a typo (and minutes of sampling)
@@ -37,8 +38,8 @@ def add_parsers(sub) -> None:
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     w.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
     w.add_argument("--out", required=True, metavar="FIG", help="output picture (.png, .svg, .pdf)")
-    w.add_argument("--samples", type=int, default=2000, metavar="N", help="configurations to draw (default 2000)")
-    w.add_argument("--seed", type=int, default=0, help="seed of the sampling (default 0)")
+    w.add_argument("--samples", type=integer, default=2000, metavar="N", help="configurations to draw (default 2000)")
+    w.add_argument("--seed", type=integer, default=0, help="seed of the sampling (default 0)")
     add_chain_flags(w)
     w.add_argument("--quiet", action="store_true", help="no progress bar, print nothing on success")
 
@@ -67,9 +68,9 @@ def run_workspace(args) -> int:
 
     plot.check_path(args.out)
     if args.samples < 1:
-        raise ikgen.SolverInputError(f"--samples: expected a positive integer, found {args.samples}")
+        raise ikgen.SolverInputError(f"--samples: expected a positive integer, found {short_repr(args.samples)}")
     if args.samples > MAX_SAMPLES:
-        raise ikgen.SolverInputError(f"--samples: at most {MAX_SAMPLES} configurations, found {args.samples}")
+        raise ikgen.SolverInputError(f"--samples: at most {MAX_SAMPLES} configurations, found {short_repr(args.samples)}")
     seed = check_seed(args.seed, "--seed") % 2**64  # numpy's seeds are unsigned: -1 is 2**64 - 1, as in solve
     robot = ikgen.load(args.file, base=args.base, tip=args.tip)
     with Progress("sampling", enabled=not args.quiet) as progress:

@@ -6,7 +6,7 @@ import argparse
 import json
 
 import ikgen
-from ikgen.cli.args import add_chain_flags, number
+from ikgen.cli.args import add_chain_flags, integer, number
 from ikgen.runtime.options import check_attempts
 
 EPILOG = """targets:
@@ -49,9 +49,9 @@ def add_parser(sub) -> None:
     s.add_argument("--guess", nargs="+", type=number, metavar="Q", help="start configuration (default: mid-limits)")
     s.add_argument("--method", choices=("dls", "newton"), default="dls", help="dls (default) or newton")
     s.add_argument("--tol", type=number, default=1e-10, help="tolerance (default 1e-10)")
-    s.add_argument("--max-iter", type=int, default=None, help="iteration budget (newton 100, dls 5000)")
-    s.add_argument("--restarts", type=int, default=None, help="random restarts (newton 0, dls 500)")
-    s.add_argument("--seed", type=int, default=0, help="seed of the restarts (default 0)")
+    s.add_argument("--max-iter", type=integer, default=None, help="iteration budget (newton 100, dls 5000)")
+    s.add_argument("--restarts", type=integer, default=None, help="random restarts (newton 0, dls 500)")
+    s.add_argument("--seed", type=integer, default=0, help="seed of the restarts (default 0)")
     s.add_argument("--no-start-table", action="store_true",
                    help="dls: always start from --guess (default: from the module's start-table entry "
                         "nearest the target when it is nearer than the guess)")
@@ -65,7 +65,7 @@ def add_parser(sub) -> None:
                    help="wall-time budget for restarts, in seconds (default: iterations only)")
     s.add_argument("--all", action="store_true",
                    help="print every distinct solution found from --attempts random starts (verified by FK)")
-    s.add_argument("--attempts", type=int, default=64, metavar="N", help="random starts for --all (default 64)")
+    s.add_argument("--attempts", type=integer, default=64, metavar="N", help="random starts for --all (default 64)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("--plot", metavar="FIG", help="write the iterates + error figure (.png, .svg, .pdf)")
     s.add_argument("--plot-error", metavar="FIG", help="write the error-per-iteration figure")

@@ -264,6 +264,8 @@ CLI_BAD = [
     ("--attempts", "0", "--attempts: expected an integer from 1 to 100000"),
     ("--attempts", "9" * 30, "--attempts: expected an integer from 1 to 100000"),
     ("--attempts", "-2", "--attempts: expected an integer"),
+    ("--max-iter", "9" * 5000, "argument --max-iter: invalid int value: '999"),  # beyond int()'s digit limit
+    ("--seed", "9" * 4000, "--seed: expected an integer (64-bit), found 999"),
 ]
 
 
@@ -281,6 +283,7 @@ def test_a_bad_number_flag_is_one_line_exit_2(capsys, monkeypatch, flag, value, 
     code, out, err = run_cli(capsys, monkeypatch, *words)
     assert code == 2 and out == "", (out, err)
     assert err.splitlines() == [err.strip()] and err.startswith("ikgen: error: " + expected), err
+    assert len(err) < 300, err
 
 
 @pytest.mark.parametrize("flag,value,option,expected", [
@@ -299,6 +302,7 @@ def test_accepted_flags_are_the_api_numbers(capsys, monkeypatch, flag, value, op
 @pytest.mark.parametrize("words,expected", [
     (["--samples", "0"], "--samples: expected a positive integer"),
     (["--samples", "9" * 20], "--samples: at most 10000000"),
+    (["--samples", "9" * 4000], "--samples: at most 10000000"),
     (["--seed", "9" * 25], "--seed: expected an integer (64-bit)"),
     (["--seed", "x"], "argument --seed: invalid int"),
 ])

@@ -53,7 +53,9 @@ def test_to_arrays_packs_the_loop_parameters():
 BAD = [("method", "newtn"), ("method", None), ("frame", "world"), ("tol", 0), ("tol", True), ("tol", "1e-6"),
        ("damping", -1.0), ("step_max", float("nan")), ("timeout", 0), ("max_iter", -1), ("max_iter", 2.5),
        ("max_restarts", 10 ** 20), ("attempt_iter", None), ("seed", 2 ** 70), ("start_table", "yes"),
-       ("closed_form", 1), ("weights", [1.0, float("inf")]), ("weights", "1 1"), ("weights", [1 + 1j])]
+       ("closed_form", 1), ("weights", [1.0, float("inf")]), ("weights", "1 1"), ("weights", [1 + 1j]),
+       ("history", 1), ("history", "no"), ("tol", 10 ** 400), ("seed", 1.5), ("max_iter", np.float64(3.0)),
+       ("weights", [True, True]), ("weights", np.array([1.0, 1.0], dtype=object))]
 
 
 @pytest.mark.parametrize("name,value", BAD, ids=[f"{n}-{i}" for i, (n, _) in enumerate(BAD)])

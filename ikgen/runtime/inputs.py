@@ -63,6 +63,8 @@ def not_real(value) -> bool:
     if isinstance(value, (str, bytes, dict)) or _complex(value):
         return True
     if isinstance(value, np.ndarray):
+        if isinstance(value, np.ma.MaskedArray) and np.ma.is_masked(value):
+            return True  # float conversion would read the masked entries' hidden data
         return value.dtype.kind not in _REAL_KINDS  # an object array too: it holds anything
     if isinstance(value, (bool, np.bool_)):
         return True

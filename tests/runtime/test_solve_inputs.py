@@ -382,7 +382,9 @@ def test_nan_fk_is_not_converged(tmp_path):
 NOT_NUMBERS = [("string", "1 1"), ("bytes", b"\x01\x01"), ("bool-list", [True, False]),
                ("bool-array", np.array([True, True])), ("object-array", np.array([1.0, 1.0], dtype=object)),
                ("string-array", np.array(["1", "1"])), ("dict", {"x": 1.0, "y": 1.0}), ("none", None),
-               ("huge-int", [10 ** 400, 0]), ("complex", np.array([1 + 0j, 1]))]
+               ("huge-int", [10 ** 400, 0]), ("complex", np.array([1 + 0j, 1])),
+               ("masked", np.ma.masked_array([1.0, 1.0], mask=[True, False])),
+               ("generator", (x for x in (1.0, 1.0))), ("datetime", np.array(["2020", "2021"], dtype="datetime64[D]"))]
 
 
 @pytest.mark.parametrize("label,value", NOT_NUMBERS, ids=[label for label, _ in NOT_NUMBERS])
@@ -400,7 +402,7 @@ def test_what_is_not_a_real_number_is_refused_everywhere(planar2r, label, value)
             call()
         assert str(info.value).startswith(name + ":") and "\n" not in str(info.value), str(info.value)
     with pytest.raises(SolverInputError, match="^targets:"):
-        planar2r.ik_batch(np.array([value, value]) if isinstance(value, np.ndarray) else [value, value])
+        planar2r.ik_batch(value[None] if isinstance(value, np.ndarray) else [value, value])
     with pytest.raises(SolverInputError, match="^q:"):
         planar2r.within_limits(value)
 

@@ -17,12 +17,14 @@ from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
 from ikgen.runtime import codes
 from ikgen.runtime.inputs import joint_values, module_checks, start_array, target_array, task_weights
-from ikgen.runtime.options import DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, is_int, is_real, merged
+from ikgen.runtime.options import (DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, check_attempts, check_distinct_tol,
+                                   check_max_step, check_threads, keyword_items, merged, offset_seed, seed_rng)
 from ikgen.runtime.results import BatchResult, IKResult, PathResult
 
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
 _INVALID = float(codes.INVALID)
 _CONVERGED = float(codes.CONVERGED)
+_NONFINITE = float(codes.NONFINITE)
 # what each many-problem method takes of the options as keywords (the others do not apply there)
 _BATCH_OPTIONS = tuple(name for name in OPTION_NAMES if name not in ("timeout", "history"))
 _ALL_OPTIONS = ("tol", "weights", "frame", "seed", "max_iter")
@@ -80,7 +82,7 @@ class Robot:
         self._packed = {}
         self._default = self._pack(DEFAULT_OPTIONS)
         self._last_options = (DEFAULT_OPTIONS, *self._default)  # ik's last options object, packed
-        self._last_keywords = (None, {}, *self._default)  # ik's last options and keywords, packed
+        self._last_keywords = (None, (), *self._default)  # ik's last options and keywords, packed
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
@@ -122,11 +124,16 @@ class Robot:
         return out
 
     def within_limits(self, q) -> bool:
-        q = np.asarray(q, dtype=float)
+        """True when every joint of q (n,) is within its limits (continuous joints always are)."""
+        q = joint_values(self, q)
         return bool(np.all(self.continuous | ((q >= self.lower) & (q <= self.upper))))
 
     def random_q(self, rng) -> np.ndarray:
-        """A configuration drawn uniformly within the limits (continuous joints in [-pi, pi))."""
+        """A configuration drawn uniformly within the limits (continuous joints in [-pi, pi));
+        rng: a numpy Generator (``np.random.default_rng(seed)``)."""
+        if not isinstance(rng, np.random.Generator):
+            raise SolverInputError(f"rng: expected a numpy Generator (np.random.default_rng(seed)), "
+                                   f"found {short_repr(rng)}")
         return rng.uniform(self.lower, self.upper)
 
     # -- options -----------------------------------------------------------------------------------
@@ -157,7 +164,7 @@ class Robot:
                 return self._default
             key = options
         else:
-            key = (options, *changes.items())
+            key = (options, *keyword_items(changes))
         try:
             return self._packed[key]
         except (KeyError, TypeError):
@@ -202,17 +209,17 @@ class Robot:
         # attribute (read and replaced as a whole, so threads see a matching pair) and recognised
         # without building a memo key; any others come from the memo.
         if changes:
-            last = self._last_keywords
+            last, items = self._last_keywords, keyword_items(changes)
             try:
-                same = last[0] is options and last[1] == changes
-            except ValueError:  # an array value (e.g. weights) compared with another one
+                same = last[0] is options and last[1] == items
+            except (ArithmeticError, TypeError, ValueError):  # arrays (e.g. weights), Decimal('sNaN'): no match
                 same = False
             if same:
                 _, _, params, iparams, history = last
             else:
                 params, iparams, history = self._packed_for(options, changes)
                 if _hashable(changes):  # an array or a list could change in place before the next call
-                    self._last_keywords = (options, changes, params, iparams, history)
+                    self._last_keywords = (options, items, params, iparams, history)
         elif options is None:
             params, iparams, history = self._default
         else:
@@ -246,6 +253,8 @@ class Robot:
             target_array(self, target)
             start_array(self, q0)
             raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
+        if info[0] == _NONFINITE and target_arr is target:  # fast path: a target beyond the bound overflows
+            target_array(self, target)                       # the error norms; refuse it as the checked path does
         if history:
             k = int(info[6])
             return IKResult(q_out, info, hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())
@@ -270,10 +279,8 @@ class Robot:
             import numba  # the batch solver is numba's parallel code, also for a compiled twin
 
             previous = numba.get_num_threads()
+            threads = check_threads(threads, numba.config.NUMBA_NUM_THREADS)
             if threads is not None:
-                if not is_int(threads) or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
-                    raise SolverInputError(f"threads: expected an integer from 1 to "
-                                           f"{numba.config.NUMBA_NUM_THREADS}, found {short_repr(threads)}")
                 numba.set_num_threads(threads)
             try:
                 step = 4096 if progress else count
@@ -282,7 +289,7 @@ class Robot:
                         progress(start, count)
                     stop = min(start + step, count)
                     chunk = iparams.copy()
-                    chunk[3] = iparams[3] + start  # problem i still seeds with seed + i
+                    chunk[3] = offset_seed(int(iparams[3]), start)  # problem i still seeds with seed + i
                     self.module.solve_batch_into(target_arr[start:stop], q0_arr[start:stop], params, chunk,
                                                  q_out[start:stop], info[start:stop])
                 if progress:
@@ -301,8 +308,7 @@ class Robot:
         Continuous joints are unwrapped, so their values never jump by 2 pi. options / keywords as
         for :meth:`ik`, except timeout and history (not used here); the warm first try of each
         step uses neither the start table nor its restarts."""
-        if not (is_real(max_step) and max_step > 0):
-            raise SolverInputError(f"max_step: expected a positive number, found {short_repr(max_step)}")
+        max_step = check_max_step(max_step)
         params, iparams, _ = self._pack(_without_timeout(merged(options, changes, "ik_path", _BATCH_OPTIONS)))
         target_arr, params = self._with_target(params, targets, batch=True)
         previous = start_array(self, q0)
@@ -321,7 +327,7 @@ class Robot:
             self._solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
             restarted = self._info[0] != _CONVERGED
             if restarted:
-                iparams[3] = seed + k
+                iparams[3] = offset_seed(seed, k)
                 self._solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
             info[k] = self._info
             # continuous joints: the representative nearest the previous value
@@ -345,8 +351,7 @@ class Robot:
         step_max 3.0). Revolute joints are compared modulo 2 pi (q and q + 2 pi are one
         configuration of the arm); two solutions are distinct when some joint differs by more
         than ``distinct_tol``."""
-        if not is_int(attempts) or not 1 <= attempts <= 100_000:
-            raise SolverInputError(f"attempts: expected an integer from 1 to 100000, found {short_repr(attempts)}")
+        attempts, distinct_tol = check_attempts(attempts), check_distinct_tol(distinct_tol)
         given = merged(options, changes, "ik_all", _ALL_OPTIONS)
         each = IKOptions(method="dls", tol=given.tol, max_iter=100 if given.max_iter is None else given.max_iter,
                          max_restarts=0, seed=given.seed, weights=given.weights, frame=given.frame, damping=0.1,
@@ -354,7 +359,7 @@ class Robot:
         params, iparams, _ = self._pack(each)
         target_arr, params = self._with_target(params, target)
         w = params[4:]  # with the mask of a position-only target
-        rng = np.random.default_rng(given.seed)
+        rng = seed_rng(given.seed)
         starts = np.array([self.random_q(rng) for _ in range(attempts)])
         q_out = np.empty((attempts, self.dof))
         info = np.empty((attempts, 8))

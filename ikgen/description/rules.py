@@ -17,6 +17,7 @@ MAX_ENTRIES = 64          # fk task coordinates, points
 MAX_LENGTH_M = 1e3        # lengths, offsets, prismatic limits in metres: more than 1 km is a unit mistake
 MAX_REVOLUTE_RANGE = 4 * math.pi   # radians; a revolute limit or range beyond this is in degrees
 ANGLE_SLACK = 1e-9        # tolerance on angle bounds, so that 4*pi itself passes
+MAX_CONSTANT = 1e100      # |number| in a built FK or Jacobian expression: float64 products of a few stay finite
 
 IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 #: Names the generated code uses itself; a joint or parameter may not shadow them.

@@ -10,12 +10,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
 import sympy as sp
 
 from ikgen.description.spec import AxisLink, DHLink, RobotSpec, Transform
-from ikgen.errors import DescriptionError
 from ikgen.symbolic import transforms as tf
+from ikgen.symbolic.checks import MAX_EXPANDED_TERMS, check_finite, expanded_terms
 from ikgen.symbolic.expr import to_sympy
 
 
@@ -33,15 +32,26 @@ def turn_periodic(model: KinematicModel) -> tuple:
     joint (it enters only through the sine and cosine of a rotation). FK expressions: when sympy's
     own evaluation proves mu(q + 2 pi e_i) - mu(q) = 0 (cos(q + 2 pi) -> cos(q)); an expression it
     cannot prove periodic (q * sin(q), cos(q / 2)) counts as not, which only means that the loop
-    clamps that joint at its limits instead of moving it a turn back inside."""
+    clamps that joint at its limits instead of moving it a turn back inside. A difference whose
+    expansion would exceed MAX_EXPANDED_TERMS terms is not expanded (it counts as not proven), so
+    that (a + b)**48 costs no minutes."""
     spec = model.spec
     if spec.form != "fk":
         return tuple(j.type == "revolute" for j in spec.joints)
-    out = []
-    for i, j in enumerate(spec.joints):
-        turned = {model.q[i]: model.q[i] + 2 * sp.pi}
-        out.append(j.type == "revolute" and all(sp.expand(f.subs(turned) - f) == 0 for f in model.task_values))
-    return tuple(out)
+    return tuple(j.type == "revolute" and all(_turns_back(f, model.q[i]) for f in model.task_values)
+                 for i, j in enumerate(spec.joints))
+
+
+def _turns_back(f, q):
+    """True when f(q + 2 pi) - f(q) expands to 0 (within the expansion bound)."""
+    if q not in f.free_symbols:
+        return True
+    difference = f.subs({q: q + 2 * sp.pi}) - f
+    if difference == 0:
+        return True
+    if expanded_terms(difference) > MAX_EXPANDED_TERMS:
+        return False
+    return sp.expand(difference) == 0
 
 
 def joint_symbols(n):
@@ -53,26 +63,8 @@ def build_model(spec: RobotSpec) -> KinematicModel:
     params = {name: sp.Float(value) if value != int(value) else sp.Integer(int(value))
               for name, value in spec.parameters}
     model = _fk_model(spec, q, params) if spec.form == "fk" else _chain_model(spec, q, params)
-    _check_finite(model)
+    check_finite(model)
     return model
-
-
-_NONFINITE = (sp.nan, sp.zoo, sp.oo, -sp.oo)
-
-
-def _check_finite(model):
-    """sympy folds a/(b - b) into nan: such a kernel would return NaN for every q."""
-    names = model.spec.task_names if model.spec.form == "fk" else None
-    for i, expr in enumerate(model.task_values):
-        if expr.has(*_NONFINITE):
-            field = f"fk.{names[i]}" if names else "chain"
-            raise DescriptionError(model.spec.source, field, "simplifies to a non-finite value (nan or infinity, "
-                                   "e.g. a division by zero) for every joint value; fix the expression")
-    for (r, c), expr in np.ndenumerate(np.array(model.jacobian.tolist(), dtype=object)):
-        if expr.has(*_NONFINITE):
-            field = f"fk.{names[r]}" if names else "chain"
-            raise DescriptionError(model.spec.source, field, f"its derivative by joint {c} is non-finite "
-                                   "(nan or infinity) for every joint value; fix the expression")
 
 
 def _fk_model(spec, q, params):

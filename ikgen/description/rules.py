@@ -19,11 +19,17 @@ MAX_REVOLUTE_RANGE = 4 * math.pi   # radians; a revolute limit or range beyond t
 ANGLE_SLACK = 1e-9        # tolerance on angle bounds, so that 4*pi itself passes
 MAX_CONSTANT = 1e100      # |number| in a built FK or Jacobian expression: float64 products of a few stay finite
 
-IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+#: A name: ASCII letters, digits and _ (matched whole with fullmatch: '$' would accept "arm\n").
+IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 #: Names the generated code uses itself; a joint or parameter may not shadow them.
 RESERVED_NAMES = {"q", "math", "numba", "np", "pi", "out", "T_out", "J_out", "mu_out", "P_out"} | set(FUNCTIONS)
 #: Prefixes of the generated code's own local names.
 RESERVED_PREFIXES = ("_x", "_q", "_t")
+#: Modules a generated module imports: <out>/numpy.py would be imported in numpy's place by a
+#: script run from <out>.
+IMPORTED_MODULES = {"math", "sys", "numba", "numpy", "ikgen"}
+#: File names Windows reserves in every folder, whatever the extension (compared in upper case).
+WINDOWS_NAMES = {"CON", "PRN", "AUX", "NUL"} | {f"{p}{i}" for p in ("COM", "LPT") for i in range(1, 10)}
 
 
 def is_reserved(name) -> bool:
@@ -35,9 +41,27 @@ def name_problem(name) -> str | None:
     """Why ``name`` cannot name a robot, joint, parameter or task coordinate (None when it can)."""
     if len(name) > MAX_NAME:
         return f"name is {len(name)} characters long; at most {MAX_NAME} are allowed"
-    if not IDENTIFIER.match(name) or keyword.iskeyword(name):
+    if not IDENTIFIER.fullmatch(name) or keyword.iskeyword(name):
         return (f"'{name}' is not a valid name; use letters, digits and _ "
                 "(not starting with a digit, not a Python keyword)")
     if name in RESERVED_NAMES or name.startswith(RESERVED_PREFIXES):
         return f"'{name}' is reserved for the generated code; choose another name"
     return None
+
+
+def module_name_clash(name) -> str | None:
+    """Why ``name`` cannot name the file <out>/<name>.py (None when it can); ``name`` is an identifier."""
+    if name.startswith("_"):
+        # '__init__' would replace the package's own file, and _-names are the package's private ones
+        return f"'{name}' starts with '_'; a robot name must start with a letter"
+    if name in IMPORTED_MODULES:
+        return (f"'{name}' is a module the generated code imports; <out>/{name}.py could be imported "
+                "in its place - choose another name")
+    if name.upper() in WINDOWS_NAMES:
+        return f"'{name}' is a reserved file name on Windows (CON, NUL, COM1, ...); choose another name"
+    return None
+
+
+def robot_name_problem(name) -> str | None:
+    """Why ``name`` cannot name a robot and its generated module (None when it can)."""
+    return name_problem(name) or module_name_clash(name)

@@ -11,6 +11,7 @@ import math
 import re
 from xml.parsers import expat
 
+from ikgen._text import one_line
 from ikgen.errors import DescriptionError
 
 _NUMBER = re.compile(r"^[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?$")
@@ -99,7 +100,7 @@ class XmlDoc:
 
     def error(self, field, message, element=None):
         line = element.line if isinstance(element, Element) else element
-        return DescriptionError(self.source, field, message, line)
+        return DescriptionError(self.source, one_line(field), one_line(message), line)
 
     def number(self, text, field, element):
         text = text.strip()

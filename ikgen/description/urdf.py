@@ -13,8 +13,10 @@ import math
 import os
 import re
 
+from ikgen._text import clip
 from ikgen.description.files import read_text
-from ikgen.description.rules import ANGLE_SLACK, MAX_LENGTH_M, MAX_REVOLUTE_RANGE, is_reserved
+from ikgen.description.rules import (ANGLE_SLACK, MAX_LENGTH_M, MAX_NAME, MAX_REVOLUTE_RANGE, is_reserved,
+                                    module_name_clash, robot_name_problem)
 from ikgen.description.safe_xml import Element, XmlDoc, parse_xml
 from ikgen.description.spec import AxisLink, Joint, RobotSpec, Transform
 from ikgen.description.urdf_tree import Tree, listing
@@ -32,12 +34,14 @@ SNAP_ANGLE = 1e-11
 
 
 def sanitise_name(text) -> str:
-    """A robot name usable as a Python identifier and module name."""
+    """A robot name usable as a Python identifier and module name: other characters become _,
+    and a name that is reserved or would clash with a module or file name gets '_robot'
+    appended. Only its length is left for the caller to check (rules.robot_name_problem)."""
     name = re.sub(r"[^A-Za-z0-9_]", "_", text.strip())
     name = re.sub(r"_+", "_", name).strip("_") or "robot"
     if name[0].isdigit():
         name = "robot_" + name
-    if is_reserved(name):
+    if is_reserved(name) or module_name_clash(name):
         name = name + "_robot"
     return name
 
@@ -196,6 +200,12 @@ def load_urdf(path, base=None, tip=None, name=None, description=None, reference=
     robot_name = robot.attrib.get("name", "").strip()
     if name is None:
         name = sanitise_name(robot_name or os.path.splitext(os.path.basename(path))[0])
+        if len(name) > MAX_NAME:
+            raise u.error("robot name", f"'{clip(name, 40)}' is {len(name)} characters long as an identifier; at "
+                          f"most {MAX_NAME} are allowed - shorten <robot name=...>, or refer to this URDF from a "
+                          "YAML file that gives 'name:'", robot)
+        if robot_name_problem(name):   # sanitise_name's promise, kept even if a rule is added
+            raise u.error("robot name", robot_name_problem(name), robot)
     elif sanitise_name(name) != name:
         raise u.error("name", f"'{name}' is not a valid robot name; use letters, digits and _ (not starting "
                       f"with a digit, not a Python keyword or a name the generated code uses), e.g. "

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 
+from ikgen.description.rules import robot_name_problem
 from ikgen.description.spec import RobotSpec
 from ikgen.description.urdf import load_urdf
 
@@ -20,7 +21,7 @@ def urdf_reference(doc, root, path) -> RobotSpec:
                         "this YAML file's folder)", top["urdf"])
     if os.path.splitext(urdf_path)[1].lower() not in (".urdf", ".xml"):
         raise doc.error("urdf", f"'{target}' is not a .urdf file", top["urdf"])
-    name = doc.identifier(top["name"], "name") if "name" in top else None
+    name = doc.identifier(top["name"], "name", robot_name_problem) if "name" in top else None
     base = doc.string(top["base"], "base").strip() if "base" in top else None
     tip = doc.string(top["tip"], "tip").strip() if "tip" in top else None
     description = doc.string(top["description"], "description") if "description" in top else None

@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 
 from ikgen.description import expr as expr_mod
-from ikgen.description.rules import ANGLE_SLACK, MAX_JOINTS, MAX_LENGTH_M, MAX_REVOLUTE_RANGE, name_problem
+from ikgen.description.rules import (ANGLE_SLACK, MAX_JOINTS, MAX_LENGTH_M, MAX_REVOLUTE_RANGE, name_problem,
+                                    robot_name_problem)
 from ikgen.description.safe_yaml import Doc, Located, kind
 from ikgen.description.spec import JOINT_TYPES, Joint, Transform
 from ikgen.errors import ExpressionError, did_you_mean
@@ -14,9 +15,10 @@ from ikgen.errors import ExpressionError, did_you_mean
 class RobotDoc(Doc):
     """:class:`Doc` with the readers of robot values: names, numbers and expressions."""
 
-    def identifier(self, node, field):
+    def identifier(self, node, field, rule=name_problem):
+        """A name that ``rule`` (a rules.py check) accepts."""
         name = self.string(node, field)
-        problem = name_problem(name)
+        problem = rule(name)
         if problem is not None:
             raise self.error(field, problem, node)
         return name
@@ -51,10 +53,7 @@ class RobotDoc(Doc):
 
 def read_name_and_description(doc, top):
     """The robot's ``name`` (it names the generated module) and optional ``description``."""
-    name = doc.identifier(top["name"], "name")
-    if name.startswith("_"):
-        # the module is written to <out>/<name>.py: '__init__' would replace the package's own file
-        raise doc.error("name", f"'{name}' starts with '_'; a robot name must start with a letter", top["name"])
+    name = doc.identifier(top["name"], "name", robot_name_problem)
     description = doc.string(top["description"], "description") if "description" in top else ""
     return name, description
 

@@ -16,7 +16,7 @@ def urdf_reference(doc, root, path) -> RobotSpec:
     if not target:
         raise doc.error("urdf", "expected the path of a .urdf file", top["urdf"])
     urdf_path = target if os.path.isabs(target) else os.path.join(os.path.dirname(os.fspath(path)), target)
-    if not os.path.isfile(urdf_path):
+    if not os.path.exists(urdf_path):   # anything else that exists: read_text says what it is
         raise doc.error("urdf", f"no such file '{target}' (looked for {urdf_path}; the path is relative to "
                         "this YAML file's folder)", top["urdf"])
     if os.path.splitext(urdf_path)[1].lower() not in (".urdf", ".xml"):

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import math
 
-from ikgen.description.rules import ANGLE_SLACK, MAX_LENGTH_M
+from ikgen.description.rules import ANGLE_SLACK, MAX_CHAIN_JOINTS, MAX_LENGTH_M
 from ikgen.description.spec import DHLink, RobotSpec
 from ikgen.description.yaml_fields import (check_unique, read_joint, read_joint_list, read_name_and_description,
                                            read_parameters, read_transform)
@@ -32,6 +32,9 @@ def dh_form(doc, root) -> RobotSpec:
     values = read_parameters(doc, top)
     names = set(values)
     joint_nodes = read_joint_list(doc, top["joints"])
+    if len(joint_nodes) > MAX_CHAIN_JOINTS:
+        raise doc.error("joints", f"{len(joint_nodes)} joints; a DH chain of at most {MAX_CHAIN_JOINTS} is supported "
+                        "(the symbolic Jacobian of a longer one takes minutes to build)", top["joints"])
     joints, chain = [], []
     for i, node in enumerate(joint_nodes):
         field = f"joints[{i}]"

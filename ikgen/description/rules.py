@@ -12,11 +12,16 @@ import re
 from ikgen.description.expr import FUNCTIONS
 
 MAX_NAME = 64             # characters in a robot, joint, parameter or task-coordinate name
-MAX_JOINTS = 64           # a serial arm; sympy's cost grows fast with the chain length
+MAX_JOINTS = 64           # joints of an fk-form robot (each task expression is bounded on its own)
+#: Joints of a DH or URDF chain, fixed URDF joints included: each multiplies one more general
+#: transform into every entry of the pose, and sympy's CSE of 16 general joints takes minutes.
+MAX_CHAIN_JOINTS = 14
 MAX_ENTRIES = 64          # fk task coordinates, points
 MAX_LENGTH_M = 1e3        # lengths, offsets, prismatic limits in metres: more than 1 km is a unit mistake
 MAX_REVOLUTE_RANGE = 4 * math.pi   # radians; a revolute limit or range beyond this is in degrees
 ANGLE_SLACK = 1e-9        # tolerance on angle bounds, so that 4*pi itself passes
+MIN_AXIS_LENGTH = 1e-9     # a joint axis shorter than this (or subnormal) has no direction
+MAX_AXIS_LENGTH = 1e9      # an axis is a direction: a longer one is a typo (and squares of 1e200 overflow)
 MAX_CONSTANT = 1e100      # |number| in a built FK or Jacobian expression: float64 products of a few stay finite
 
 #: A name: ASCII letters, digits and _ (matched whole with fullmatch: '$' would accept "arm\n").

@@ -15,8 +15,9 @@ import re
 
 from ikgen._text import clip
 from ikgen.description.files import read_text
-from ikgen.description.rules import (ANGLE_SLACK, MAX_LENGTH_M, MAX_NAME, MAX_REVOLUTE_RANGE, is_reserved,
-                                    module_name_clash, robot_name_problem)
+from ikgen.description.rules import (ANGLE_SLACK, MAX_AXIS_LENGTH, MAX_CHAIN_JOINTS, MAX_LENGTH_M, MAX_NAME,
+                                    MAX_REVOLUTE_RANGE, MIN_AXIS_LENGTH, is_reserved, module_name_clash,
+                                    robot_name_problem)
 from ikgen.description.safe_xml import Element, XmlDoc, parse_xml
 from ikgen.description.spec import AxisLink, Joint, RobotSpec, Transform
 from ikgen.description.urdf_tree import Tree, listing
@@ -52,7 +53,11 @@ def _origin(u, element, field):
     if origin is None:
         return Transform(xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0))
     xyz = u.triple(origin, "xyz", f"{field} origin", (0.0, 0.0, 0.0))
-    rpy = tuple(_snap(v) for v in u.triple(origin, "rpy", f"{field} origin", (0.0, 0.0, 0.0)))
+    rpy = u.triple(origin, "rpy", f"{field} origin", (0.0, 0.0, 0.0))
+    if max(abs(v) for v in rpy) > MAX_REVOLUTE_RANGE + ANGLE_SLACK:
+        raise u.error(f"{field} origin rpy", f"angle {max(rpy, key=abs):g} rad is beyond +-4*pi; URDF angles are "
+                      "in radians", origin)
+    rpy = tuple(_snap(v) for v in rpy)
     if max(abs(v) for v in xyz) > MAX_LENGTH_M:
         raise u.error(f"{field} origin xyz", f"offset {max(abs(v) for v in xyz):g} m is implausible "
                       "(more than 1 km); URDF lengths are in metres", origin)
@@ -78,8 +83,12 @@ def _axis(u, element, field):
     axis = u.triple(axis_el, "xyz", f"{field} axis", None)
     if axis is None:
         raise u.error(f"{field} axis", "<axis> has no 'xyz' attribute", axis_el)
+    length = math.hypot(*axis)   # no overflow: the sum of squares of 1e200 components is inf
+    if not length <= MAX_AXIS_LENGTH:
+        raise u.error(f"{field} axis", f"axis {' '.join(f'{v:g}' for v in axis)} has length {length:g}, more than "
+                      f"{MAX_AXIS_LENGTH:g}; give the direction as a unit vector, e.g. xyz=\"0 0 1\"", axis_el)
     norm = math.sqrt(sum(v * v for v in axis))
-    if norm < 1e-9:
+    if length < MIN_AXIS_LENGTH or norm < MIN_AXIS_LENGTH:
         raise u.error(f"{field} axis", f"axis {' '.join(f'{v:g}' for v in axis)} has zero length; "
                       "give the direction the joint moves about/along, e.g. xyz=\"0 0 1\"", axis_el)
     if abs(norm - 1.0) > 1e-12:
@@ -110,6 +119,9 @@ def _limits(u, element, field, kind):
     if kind == "revolute" and upper - lower > MAX_REVOLUTE_RANGE + ANGLE_SLACK:
         raise u.error(f"{field} limit", f"revolute range {upper - lower:g} rad is wider than 4*pi; use "
                       "type=\"continuous\" for a joint that turns without limit", limit)
+    if kind == "revolute" and max(abs(lower), abs(upper)) > MAX_REVOLUTE_RANGE + ANGLE_SLACK:
+        raise u.error(f"{field} limit", f"revolute limits [{lower:g}, {upper:g}] rad reach beyond +-4*pi; URDF "
+                      "limits are in radians", limit)
     if kind == "prismatic" and max(abs(lower), abs(upper)) > MAX_LENGTH_M:
         raise u.error(f"{field} limit", f"prismatic limits [{lower:g}, {upper:g}] m are implausible "
                       "(more than 1 km)", limit)
@@ -193,6 +205,11 @@ def load_urdf(path, base=None, tip=None, name=None, description=None, reference=
     if tip == base:
         raise error("tip", f"base and tip are the same link '{base}'; the chain needs at least one joint")
     joint_names = tree.path(base, tip, error)
+    if len(joint_names) > MAX_CHAIN_JOINTS:
+        raise error("tip", f"the chain '{base}' -> '{tip}' has {len(joint_names)} joints (fixed ones included); at "
+                    f"most {MAX_CHAIN_JOINTS} are supported (the symbolic Jacobian of a longer one takes minutes to "
+                    f"build) - choose a nearer tip ({hint['tip']}) or a base nearer the tip ({hint['base']})",
+                    tree.links[tip])
     joints, chain = _chain(u, tree, joint_names)
     if not joints:
         raise error("tip", f"the chain '{base}' -> '{tip}' has only fixed joints ({', '.join(joint_names)}); "

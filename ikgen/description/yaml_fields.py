@@ -153,4 +153,7 @@ def read_transform(doc, node, field, names, values=None):
                 numeric = doc.number(v, f"{field}.{key}[{i}]", values)
                 if key == "xyz" and abs(numeric) > MAX_LENGTH_M:
                     raise doc.error(f"{field}.xyz[{i}]", f"offset {numeric:g} m is implausible (more than 1 km)", v)
+                if key == "rpy" and abs(numeric) > MAX_REVOLUTE_RANGE + ANGLE_SLACK:
+                    raise doc.error(f"{field}.rpy[{i}]", f"angle {numeric:g} rad is beyond +-4*pi; angles are in "
+                                    "radians (write pi/2, not 90)", v)
     return Transform(**out)

@@ -37,7 +37,7 @@ def _problem(expr, seen):
 
 
 def _too_large(value):
-    return (f"holds the constant {sp.Float(value, 3)}, beyond +-{MAX_CONSTANT:g}; float64 code would "
+    return (f"holds the constant {str(sp.Float(value, 3)).lower()}, beyond +-{MAX_CONSTANT:g}; float64 code would "
             "overflow with it - use smaller parameters or literals")
 
 

@@ -29,6 +29,9 @@ MAX_DEPTH = 40         # nesting of operations
 MAX_EXPONENT = 16      # |p| in x**p; p must be a number (x**1e9 would blow up sympy); also bounds the
                        # product of nested exponents, so (x**16)**16 is refused like x**256
 MAX_MAGNITUDE = 1e12   # |literal|
+MAX_FACTORS = 12       # factors of one product (a*b/c...): sympy differentiates a product of k in ~k**2,
+                       # and 64 task coordinates of three 16-factor products took 40 s to build
+MAX_EXP_LOG_NESTING = 3  # exp/log calls inside one another: exp(exp(exp(exp(x)))) overflows for x > 0.7
 
 _BINOPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
 _UNOPS = {ast.UAdd: "+", ast.USub: "-"}
@@ -85,7 +88,41 @@ def parse_expression(text, allowed_names, builder: Builder | None = None, names_
     if count > MAX_NODES:
         raise ExpressionError(f"expression has {count} parts; at most {MAX_NODES} are allowed")
     ctx = _Context(set(allowed_names), builder, text, names_hint)
-    return _walk(tree.body, ctx, 0, 1.0)
+    result = _walk(tree.body, ctx, 0, 1.0)
+    _check_growth(tree.body, text)
+    return result
+
+
+def _check_growth(node, text):
+    """Refuse products and exp/log towers that would make building the robot slow or its values
+    overflow; ``node`` has passed :func:`_walk`."""
+    factors = max((_factors(n) for n in ast.walk(node) if _is_product(n)), default=1)
+    if factors > MAX_FACTORS:
+        raise ExpressionError(f"a product of {factors} factors in {text!r}; at most {MAX_FACTORS} are allowed "
+                              "(name a part as a parameter, or write fewer factors)")
+    nesting = _exp_log_nesting(node)
+    if nesting > MAX_EXP_LOG_NESTING:
+        raise ExpressionError(f"exp/log calls nested {nesting} deep in {text!r}; at most {MAX_EXP_LOG_NESTING} "
+                              "are allowed (exp(exp(exp(exp(x)))) overflows for x > 0.7)")
+
+
+def _is_product(node):
+    return isinstance(node, ast.BinOp) and isinstance(node.op, (ast.Mult, ast.Div))
+
+
+def _factors(node):
+    """Factors of the product ``node`` once sympy flattens it: a*(b*c)/d has 4."""
+    if _is_product(node):
+        return _factors(node.left) + _factors(node.right)
+    if isinstance(node, ast.UnaryOp):
+        return _factors(node.operand)
+    return 1
+
+
+def _exp_log_nesting(node):
+    inner = max((_exp_log_nesting(child) for child in ast.iter_child_nodes(node)), default=0)
+    is_exp_log = isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in ("exp", "log")
+    return inner + 1 if is_exp_log else inner
 
 
 class _Context:

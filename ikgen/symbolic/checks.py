@@ -71,7 +71,8 @@ def check_finite(model):
                 raise DescriptionError(spec.source, "points", _too_large(problem))
 
 
-MAX_EXPANDED_TERMS = 2000   # terms sympy's expand may produce; ~1000 terms take a second here
+MAX_EXPANDED_TERMS = 2000   # terms one sympy expand may produce; ~1000 terms take a second here
+MAX_EXPANDED_TERMS_TOTAL = 10_000   # and all of one robot's periodicity checks together
 _TERMS_CAP = 10**12
 
 

@@ -14,7 +14,7 @@ import sympy as sp
 
 from ikgen.description.spec import AxisLink, DHLink, RobotSpec, Transform
 from ikgen.symbolic import transforms as tf
-from ikgen.symbolic.checks import MAX_EXPANDED_TERMS, check_finite, expanded_terms
+from ikgen.symbolic.checks import MAX_EXPANDED_TERMS, MAX_EXPANDED_TERMS_TOTAL, check_finite, expanded_terms
 from ikgen.symbolic.expr import to_sympy
 
 
@@ -33,24 +33,27 @@ def turn_periodic(model: KinematicModel) -> tuple:
     own evaluation proves mu(q + 2 pi e_i) - mu(q) = 0 (cos(q + 2 pi) -> cos(q)); an expression it
     cannot prove periodic (q * sin(q), cos(q / 2)) counts as not, which only means that the loop
     clamps that joint at its limits instead of moving it a turn back inside. A difference whose
-    expansion would exceed MAX_EXPANDED_TERMS terms is not expanded (it counts as not proven), so
-    that (a + b)**48 costs no minutes."""
+    expansion would exceed MAX_EXPANDED_TERMS terms, or the budget of the whole robot, is not
+    expanded (it counts as not proven), so that (a + b)**48 or 64 x 64 entries cost no minutes."""
     spec = model.spec
     if spec.form != "fk":
         return tuple(j.type == "revolute" for j in spec.joints)
-    return tuple(j.type == "revolute" and all(_turns_back(f, model.q[i]) for f in model.task_values)
+    budget = [MAX_EXPANDED_TERMS_TOTAL]
+    return tuple(j.type == "revolute" and all(_turns_back(f, model.q[i], budget) for f in model.task_values)
                  for i, j in enumerate(spec.joints))
 
 
-def _turns_back(f, q):
-    """True when f(q + 2 pi) - f(q) expands to 0 (within the expansion bound)."""
+def _turns_back(f, q, budget):
+    """True when f(q + 2 pi) - f(q) expands to 0 (within the bounds; ``budget``: terms left)."""
     if q not in f.free_symbols:
         return True
     difference = f.subs({q: q + 2 * sp.pi}) - f
     if difference == 0:
         return True
-    if expanded_terms(difference) > MAX_EXPANDED_TERMS:
+    terms = expanded_terms(difference)
+    if terms > MAX_EXPANDED_TERMS or terms > budget[0]:
         return False
+    budget[0] -= terms
     return sp.expand(difference) == 0
 
 
@@ -71,7 +74,9 @@ def _fk_model(spec, q, params):
     symbols = dict(params)
     symbols.update({j.name: q[i] for i, j in enumerate(spec.joints)})
     mu = [to_sympy(text, symbols) for _, text in spec.fk]
-    J = sp.Matrix(mu).jacobian(sp.Matrix(q))
+    # d mu_r / d q_c is 0 where q_c does not occur: skipping those diffs gives the same matrix
+    free = [f.free_symbols for f in mu]
+    J = sp.Matrix(len(mu), len(q), lambda r, c: mu[r].diff(q[c]) if q[c] in free[r] else sp.S.Zero)
     points = [tuple(to_sympy(t, symbols) for t in coords) for _, coords in spec.points]
     return KinematicModel(spec, q, mu, J, points)
 

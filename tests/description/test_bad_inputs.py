@@ -200,3 +200,133 @@ def test_alias_bomb_is_bounded():
     proc = run_cli("build", "tests/bad_inputs/alias_bomb.yaml", "--out", "/nonexistent/never-written",
                    timeout=60)
     assert_one_line_error(proc, contains=["values once YAML aliases (*name) are expanded"])
+
+
+# -- files that are not regular files, or that grow ----------------------------------------------
+def _not_regular_cases(tmp_path):
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)
+    (tmp_path / "link_to_fifo.yaml").symlink_to(fifo)
+    (tmp_path / "folder.yaml").mkdir()
+    cases = {"fifo.yaml": "a FIFO", "link_to_fifo.yaml": "a FIFO", "folder.yaml": "a folder"}
+    if os.path.exists("/dev/zero"):
+        (tmp_path / "zeros.yaml").symlink_to("/dev/zero")
+        cases["zeros.yaml"] = "a character device"
+    return cases
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs os.mkfifo")
+def test_fifo_device_folder_and_symlinks_to_them_are_refused_without_reading(tmp_path):
+    """Nothing but a regular file is opened for reading: a FIFO (which would block the build
+    forever), a device, a folder, or a symlink to one is one line and exit 2, at once."""
+    for name, kind in _not_regular_cases(tmp_path).items():
+        expected = f"{name}: is not a regular file ({kind}); give the path of a robot file"
+        with pytest.raises(DescriptionError) as info:
+            ikgen.read_spec(tmp_path / name)
+        assert str(info.value).endswith(expected)
+        proc = run_cli("build", name, "--out", "generated", cwd=tmp_path, timeout=60)
+        assert_one_line_error(proc, expected)
+    assert not (tmp_path / "generated").exists()
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs os.mkfifo")
+def test_urdf_reference_to_a_fifo_is_refused(tmp_path):
+    os.mkfifo(tmp_path / "arm.urdf")
+    (tmp_path / "ref.yaml").write_text("urdf: arm.urdf\n")
+    proc = run_cli("build", "ref.yaml", "--out", "generated", cwd=tmp_path, timeout=60)
+    assert_one_line_error(proc, contains=["arm.urdf: is not a regular file (a FIFO)"])
+
+
+def test_a_file_read_stops_at_the_cap_whatever_its_size_said(tmp_path, monkeypatch):
+    """A file that grows after its size was taken is read only to the cap + 1 bytes."""
+    from ikgen.description import files
+
+    path = tmp_path / "grows.yaml"
+    path.write_text(GOOD_HEAD + "fk: {x: a}\n#" + "x" * (2 * files.MAX_FILE_BYTES) + "\n")
+    real_fstat, reads = os.fstat, []
+
+    class Small:
+        def __init__(self, info):
+            self.st_mode, self.st_size = info.st_mode, 10
+
+    real_read = os.read
+    monkeypatch.setattr(files.os, "fstat", lambda fd: Small(real_fstat(fd)))
+    monkeypatch.setattr(files.os, "read", lambda fd, n: reads.append(n) or real_read(fd, n))
+    with pytest.raises(DescriptionError, match=f"file is more than {files.MAX_FILE_BYTES} bytes"):
+        ikgen.read_spec(path)
+    assert sum(reads) <= files.MAX_FILE_BYTES + 1
+
+
+# -- URDF files: names, degenerate geometry and chain length ----------------------------------------
+def _urdf(name="arm", joints=1, axis="0 0 1", limit='lower="-1" upper="1"', rpy="0 0 0", joint_name="j"):
+    links = "".join(f'  <link name="l{i}"/>\n' for i in range(joints + 1))
+    body = "".join(f'  <joint name="{joint_name}{i}" type="revolute"><parent link="l{i}"/><child link="l{i + 1}"/>'
+                   f'<origin xyz="0.1 0 0.2" rpy="{rpy}"/><axis xyz="{axis}"/><limit {limit}/></joint>\n'
+                   for i in range(joints))
+    return f'<robot name="{name}">\n{links}{body}</robot>\n'
+
+
+URDF_CASES = {
+    "long_robot_name": (_urdf(name="x" * 300),
+                        ":1: robot name: 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...' is 300 characters long as an "
+                        "identifier; at most 64 are allowed"),
+    "axis_overflows": (_urdf(axis="1e200 1e200 0"), ":4: joint j0 axis: axis 1e+200 1e+200 0 has length 1.41421e+200, "
+                       "more than 1e+09; give the direction as a unit vector"),
+    "axis_subnormal": (_urdf(axis="1e-310 0 0"), ":4: joint j0 axis: axis 1e-310 0 0 has zero length"),
+    "axis_zero": (_urdf(axis="0 0 0"), ":4: joint j0 axis: axis 0 0 0 has zero length"),
+    "limits_far_out": (_urdf(limit='lower="1e15" upper="1.000000000000002e15"'),
+                       ":4: joint j0 limit: revolute limits [1e+15, 1e+15] rad reach beyond +-4*pi"),
+    "limits_collapse": (_urdf(limit='lower="0.5" upper="0.5"'),
+                        ":4: joint j0 limit: lower limit 0.5 must be less than upper limit 0.5"),
+    "limits_nan": (_urdf(limit='lower="nan" upper="1"'), "expected a finite number, found 'nan'"),
+    "origin_angle_huge": (_urdf(rpy="1e300 0 0"), ":4: joint j0 origin rpy: angle 1e+300 rad is beyond +-4*pi"),
+    "chain_too_long": (_urdf(joints=15), ":17: tip: the chain 'l0' -> 'l15' has 15 joints (fixed ones included); "
+                       "at most 14 are supported"),
+    "joint_name_newline": (_urdf(joint_name="j&#10;x", limit='lower="1" upper="1"'),
+                           ":4: joint j\\nx0 limit: lower limit 1 must be less than upper limit 1"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(URDF_CASES))
+def test_urdf_cases_api_and_cli(name, tmp_path):
+    text, part = URDF_CASES[name]
+    path = tmp_path / f"{name}.urdf"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(DescriptionError) as info:
+        ikgen.read_spec(path)
+    assert "\n" not in str(info.value) and part in str(info.value), str(info.value)
+    proc = run_cli("build", path.name, "--out", "generated", cwd=tmp_path, timeout=TIMEOUT)
+    assert_one_line_error(proc, contains=[f"{path.name}{part}" if part.startswith(":") else part])
+    assert not (tmp_path / "generated").exists()
+
+
+@pytest.mark.parametrize("raw, module", [("numpy", "numpy_robot"), ("__init__", "init"), ("CON", "CON_robot"),
+                                         ("arm\n", "arm"), ("../../etc/x", "etc_x"), ("sys", "sys_robot")])
+def test_urdf_robot_names_become_safe_module_names(raw, module, tmp_path):
+    """A URDF's <robot name> becomes an identifier that is also a safe module file name."""
+    from ikgen.description.rules import robot_name_problem
+
+    path = tmp_path / "r.urdf"
+    path.write_text(_urdf(name=raw.replace("\n", "&#10;")), encoding="utf-8")
+    name = ikgen.read_spec(path).name
+    assert name == module and robot_name_problem(name) is None
+
+
+# -- long but valid paths -------------------------------------------------------------------------
+def test_a_1000_character_relative_path_reads_and_errors_stay_one_line(tmp_path, monkeypatch):
+    parts = [f"{i}" + "d" * 98 for i in range(10)]
+    folder = tmp_path.joinpath(*parts)
+    folder.mkdir(parents=True)
+    shutil.copy(ROOT / "robots" / "planar2r.yaml", folder / "planar2r.yaml")
+    (folder / "bad.yaml").write_text("name: arm\njoints: [a]\nfk: {x: b}\n")
+    good = os.path.join(*parts, "planar2r.yaml")
+    bad = os.path.join(*parts, "bad.yaml")
+    assert len(good) >= 1000
+    monkeypatch.chdir(tmp_path)
+    spec = ikgen.read_spec(good)
+    assert spec.name == "planar2r" and spec.source == good
+    with pytest.raises(DescriptionError) as info:
+        ikgen.read_spec(bad)
+    assert str(info.value).startswith(bad + ":3: fk.x: unknown name 'b'") and "\n" not in str(info.value)
+    proc = run_cli("build", bad, "--out", "generated", cwd=tmp_path, timeout=TIMEOUT)
+    assert_one_line_error(proc, contains=[bad + ":3: fk.x: unknown name 'b'"])

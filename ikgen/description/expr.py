@@ -29,8 +29,7 @@ MAX_DEPTH = 40         # nesting of operations
 MAX_EXPONENT = 16      # |p| in x**p; p must be a number (x**1e9 would blow up sympy); also bounds the
                        # product of nested exponents, so (x**16)**16 is refused like x**256
 MAX_MAGNITUDE = 1e12   # |literal|
-MAX_FACTORS = 12       # factors of one product (a*b/c...): sympy differentiates a product of k in ~k**2,
-                       # and 64 task coordinates of three 16-factor products took 40 s to build
+MAX_FACTORS = 12       # factors of one product (a*b/c...): sympy differentiates a product of k in ~k**2
 MAX_EXP_LOG_NESTING = 3  # exp/log calls inside one another: exp(exp(exp(exp(x)))) overflows for x > 0.7
 
 _BINOPS = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}

@@ -1,4 +1,4 @@
-"""Read a robot file's text: a printable path, a size cap before parsing, UTF-8 only."""
+"""Read a robot file's text: a printable path, a regular file only, a size cap before parsing, UTF-8 only."""
 from __future__ import annotations
 
 import os

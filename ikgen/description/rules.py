@@ -14,7 +14,7 @@ from ikgen.description.expr import FUNCTIONS
 MAX_NAME = 64             # characters in a robot, joint, parameter or task-coordinate name
 MAX_JOINTS = 64           # joints of an fk-form robot (each task expression is bounded on its own)
 #: Joints of a DH or URDF chain, fixed URDF joints included: each multiplies one more general
-#: transform into every entry of the pose, and sympy's CSE of 16 general joints takes minutes.
+#: transform into every entry of the pose, and sympy's CSE time grows steeply with the length.
 MAX_CHAIN_JOINTS = 14
 MAX_ENTRIES = 64          # fk task coordinates, points
 MAX_LENGTH_M = 1e3        # lengths, offsets, prismatic limits in metres: more than 1 km is a unit mistake

@@ -1,8 +1,8 @@
 """Checks of a built KinematicModel that the generated kernels compute finite numbers.
 
-A chain's expressions share their subexpressions: as trees they grow about fourfold per joint
-(a 12-joint DH chain holds millions of operations), as graphs linearly. Every walk here visits
-each distinct subexpression once, so a check costs what CSE costs, not what the tree would.
+A chain's expressions share their subexpressions: as trees they grow exponentially with the
+chain length, as graphs linearly. Every walk here visits each distinct subexpression once, so a
+check costs what CSE costs, not what the tree would.
 """
 from __future__ import annotations
 
@@ -71,7 +71,7 @@ def check_finite(model):
                 raise DescriptionError(spec.source, "points", _too_large(problem))
 
 
-MAX_EXPANDED_TERMS = 2000   # terms one sympy expand may produce; ~1000 terms take a second here
+MAX_EXPANDED_TERMS = 2000   # terms one sympy expand may produce
 MAX_EXPANDED_TERMS_TOTAL = 10_000   # and all of one robot's periodicity checks together
 _TERMS_CAP = 10**12
 

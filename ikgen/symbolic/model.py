@@ -84,7 +84,7 @@ def _fk_model(spec, q, params):
 def _transform_matrix(transform: Transform | None, symbols, float_angles=False):
     """``float_angles``: a float angle becomes a sympy Float, so its sine and cosine are numbers.
     URDF origins use it: an exact rational angle leaves cos(c) as an atom that never combines,
-    and a chain of general origins then grows without bound (minutes of CSE for 7 joints).
+    and a chain of general origins then grows without bound.
     Exact angles (ints, expressions such as 'pi/2') stay exact either way."""
     if transform is None:
         return sp.eye(4)

@@ -105,7 +105,7 @@ def _wide_fk():
     rng = random.Random(5)
 
     def entry():
-        return " + ".join("*".join(f"sin({j})" for j in rng.sample(joints, 12)) for _ in range(5))
+        return " + ".join("*".join(f"sin({j})" for j in rng.sample(joints, k)) for k in (12, 12, 12, 12, 8))
     return _fk_file([entry() for _ in range(64)], joints=joints)
 
 

@@ -13,8 +13,11 @@ import math
 import os
 import re
 
+from ikgen._text import clip
 from ikgen.description.files import read_text
-from ikgen.description.rules import ANGLE_SLACK, MAX_LENGTH_M, MAX_REVOLUTE_RANGE, is_reserved
+from ikgen.description.rules import (ANGLE_SLACK, MAX_AXIS_LENGTH, MAX_CHAIN_JOINTS, MAX_LENGTH_M, MAX_NAME,
+                                    MAX_REVOLUTE_RANGE, MIN_AXIS_LENGTH, is_reserved, module_name_clash,
+                                    robot_name_problem)
 from ikgen.description.safe_xml import Element, XmlDoc, parse_xml
 from ikgen.description.spec import AxisLink, Joint, RobotSpec, Transform
 from ikgen.description.urdf_tree import Tree, listing
@@ -32,12 +35,14 @@ SNAP_ANGLE = 1e-11
 
 
 def sanitise_name(text) -> str:
-    """A robot name usable as a Python identifier and module name."""
+    """A robot name usable as a Python identifier and module name: other characters become _,
+    and a name that is reserved or would clash with a module or file name gets '_robot'
+    appended. Only its length is left for the caller to check (rules.robot_name_problem)."""
     name = re.sub(r"[^A-Za-z0-9_]", "_", text.strip())
     name = re.sub(r"_+", "_", name).strip("_") or "robot"
     if name[0].isdigit():
         name = "robot_" + name
-    if is_reserved(name):
+    if is_reserved(name) or module_name_clash(name):
         name = name + "_robot"
     return name
 
@@ -48,7 +53,11 @@ def _origin(u, element, field):
     if origin is None:
         return Transform(xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0))
     xyz = u.triple(origin, "xyz", f"{field} origin", (0.0, 0.0, 0.0))
-    rpy = tuple(_snap(v) for v in u.triple(origin, "rpy", f"{field} origin", (0.0, 0.0, 0.0)))
+    rpy = u.triple(origin, "rpy", f"{field} origin", (0.0, 0.0, 0.0))
+    if max(abs(v) for v in rpy) > MAX_REVOLUTE_RANGE + ANGLE_SLACK:
+        raise u.error(f"{field} origin rpy", f"angle {max(rpy, key=abs):g} rad is beyond +-4*pi; URDF angles are "
+                      "in radians", origin)
+    rpy = tuple(_snap(v) for v in rpy)
     if max(abs(v) for v in xyz) > MAX_LENGTH_M:
         raise u.error(f"{field} origin xyz", f"offset {max(abs(v) for v in xyz):g} m is implausible "
                       "(more than 1 km); URDF lengths are in metres", origin)
@@ -74,8 +83,12 @@ def _axis(u, element, field):
     axis = u.triple(axis_el, "xyz", f"{field} axis", None)
     if axis is None:
         raise u.error(f"{field} axis", "<axis> has no 'xyz' attribute", axis_el)
+    length = math.hypot(*axis)   # no overflow: the sum of squares of 1e200 components is inf
+    if not length <= MAX_AXIS_LENGTH:
+        raise u.error(f"{field} axis", f"axis {' '.join(f'{v:g}' for v in axis)} has length {length:g}, more than "
+                      f"{MAX_AXIS_LENGTH:g}; give the direction as a unit vector, e.g. xyz=\"0 0 1\"", axis_el)
     norm = math.sqrt(sum(v * v for v in axis))
-    if norm < 1e-9:
+    if length < MIN_AXIS_LENGTH or norm < MIN_AXIS_LENGTH:
         raise u.error(f"{field} axis", f"axis {' '.join(f'{v:g}' for v in axis)} has zero length; "
                       "give the direction the joint moves about/along, e.g. xyz=\"0 0 1\"", axis_el)
     if abs(norm - 1.0) > 1e-12:
@@ -106,6 +119,9 @@ def _limits(u, element, field, kind):
     if kind == "revolute" and upper - lower > MAX_REVOLUTE_RANGE + ANGLE_SLACK:
         raise u.error(f"{field} limit", f"revolute range {upper - lower:g} rad is wider than 4*pi; use "
                       "type=\"continuous\" for a joint that turns without limit", limit)
+    if kind == "revolute" and max(abs(lower), abs(upper)) > MAX_REVOLUTE_RANGE + ANGLE_SLACK:
+        raise u.error(f"{field} limit", f"revolute limits [{lower:g}, {upper:g}] rad reach beyond +-4*pi; URDF "
+                      "limits are in radians", limit)
     if kind == "prismatic" and max(abs(lower), abs(upper)) > MAX_LENGTH_M:
         raise u.error(f"{field} limit", f"prismatic limits [{lower:g}, {upper:g}] m are implausible "
                       "(more than 1 km)", limit)
@@ -189,6 +205,11 @@ def load_urdf(path, base=None, tip=None, name=None, description=None, reference=
     if tip == base:
         raise error("tip", f"base and tip are the same link '{base}'; the chain needs at least one joint")
     joint_names = tree.path(base, tip, error)
+    if len(joint_names) > MAX_CHAIN_JOINTS:
+        raise error("tip", f"the chain '{base}' -> '{tip}' has {len(joint_names)} joints (fixed ones included); at "
+                    f"most {MAX_CHAIN_JOINTS} are supported (the symbolic Jacobian of a longer one takes minutes to "
+                    f"build) - choose a nearer tip ({hint['tip']}) or a base nearer the tip ({hint['base']})",
+                    tree.links[tip])
     joints, chain = _chain(u, tree, joint_names)
     if not joints:
         raise error("tip", f"the chain '{base}' -> '{tip}' has only fixed joints ({', '.join(joint_names)}); "
@@ -196,6 +217,12 @@ def load_urdf(path, base=None, tip=None, name=None, description=None, reference=
     robot_name = robot.attrib.get("name", "").strip()
     if name is None:
         name = sanitise_name(robot_name or os.path.splitext(os.path.basename(path))[0])
+        if len(name) > MAX_NAME:
+            raise u.error("robot name", f"'{clip(name, 40)}' is {len(name)} characters long as an identifier; at "
+                          f"most {MAX_NAME} are allowed - shorten <robot name=...>, or refer to this URDF from a "
+                          "YAML file that gives 'name:'", robot)
+        if robot_name_problem(name):   # sanitise_name's promise, kept even if a rule is added
+            raise u.error("robot name", robot_name_problem(name), robot)
     elif sanitise_name(name) != name:
         raise u.error("name", f"'{name}' is not a valid robot name; use letters, digits and _ (not starting "
                       f"with a digit, not a Python keyword or a name the generated code uses), e.g. "

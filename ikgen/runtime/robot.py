@@ -16,12 +16,14 @@ import numpy as np
 from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
 from ikgen.runtime import codes
+from ikgen.runtime.bound import FirstCall, Solver, check_out, make_workspace
 from ikgen.runtime.inputs import joint_values, module_checks, start_array, target_array, task_weights
 from ikgen.runtime.options import DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, is_int, is_real, merged
 from ikgen.runtime.results import BatchResult, IKResult, PathResult
 
+_ndarray = np.ndarray
+_empty = np.empty
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
-_INVALID = float(codes.INVALID)
 _CONVERGED = float(codes.CONVERGED)
 # what each many-problem method takes of the options as keywords (the others do not apply there)
 _BATCH_OPTIONS = tuple(name for name in OPTION_NAMES if name not in ("timeout", "history"))
@@ -66,59 +68,101 @@ class Robot:
         self.default_q0 = np.where(self.continuous, 0.0, 0.5 * (self.lower + self.upper))
         self._fk_shape = (4, 4) if self.task == "pose" else (self.task_dim,)
         self._q_shape = (self.dof,)
-        # a compiled twin's unchecked entry points: the facade passes them only arrays of the right
-        # dtype, layout and shape
-        self._kernels = getattr(module, "_UNCHECKED", module)
-        # bound once (ik looks it up at control-loop rates); a jitted module's compiled entry point
-        # replaces it after the first solve (_first_solve_into)
-        self._solve_into = self._first_solve_into if self._kernels is module else self._kernels.solve_into
-        self._ws = np.empty(module.WORKSPACE_SIZE)  # the loop's work space, reused by every solve
-        self._info = self._ws[:8]  # the loop writes its info vector here
+        self._jac_shape = (self.task_dim, self.dof)
+        # The kernels the facade calls, bound once (fk and ik run at control-loop rates). A compiled
+        # twin's are its unchecked entry points; a jitted module's go through numba's dispatcher
+        # once (FirstCall), then straight to the compiled entry point of that signature. Either way
+        # the facade passes them only arrays of the right dtype, layout and shape.
+        kernels = getattr(module, "_UNCHECKED", None)
+        if kernels is None:
+            self._fk = FirstCall(self, "_fk", module.fk)
+            self._jacobian = FirstCall(self, "_jacobian", module.jacobian)
+            self._points = FirstCall(self, "_points", module.points)
+            self._finite = FirstCall(self, "_finite", self.checks.all_finite)
+            self._first_solve_into = FirstCall(self, "_solve_into", module.solve_into)
+            self._solve_into = self._first_solve_into
+        else:
+            self._fk, self._jacobian, self._points = kernels.fk, kernels.jacobian, kernels.points
+            self._finite = self.checks.all_finite
+            self._solve_into = self._first_solve_into = kernels.solve_into
+        # the loop's work spaces: a solve takes one from this pool and gives it back (bound.py)
+        self._workspaces = []
         self._no_history = np.empty((0, self.dof + 1))  # zero rows: nothing is ever written
-        # options (or (options, keyword items)) -> (params, iparams, history): per robot, as params
-        # carry this robot's checked task weights
-        self._packed = {}
-        self._default = self._pack(DEFAULT_OPTIONS)
-        self._last_options = (DEFAULT_OPTIONS, *self._default)  # ik's last options object, packed
-        self._last_keywords = (None, {}, *self._default)  # ik's last options and keywords, packed
+        # options (or (options, keyword items)) -> their Solver (packed params, iparams): per robot,
+        # as params carry this robot's checked task weights
+        self._solvers = {}
+        self._default = self._solver_of(DEFAULT_OPTIONS)
+        # the last options object (and keywords) of ik and of ik_into, with its Solver: each is read
+        # and replaced as a whole, so threads always see a matching pair
+        self._last_options = (DEFAULT_OPTIONS, self._default)
+        self._last_keywords = (None, {}, self._default)
+        self._last_into = (DEFAULT_OPTIONS, self._default)
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
 
-    def _first_solve_into(self, *args):
-        """The first solve goes through numba's dispatcher (which compiles solve_into or loads it
-        from the cache); later ones call the compiled entry point of that signature directly,
-        skipping the dispatcher's type resolution of 7 arrays. The facade passes only arrays of
-        the types of that signature (float64 / int64, C-contiguous), which is what made the
-        dispatcher pick it."""
-        dispatcher = self.module.solve_into
-        dispatcher(*args)
-        overloads = getattr(dispatcher, "overloads", None)  # None: NUMBA_DISABLE_JIT, a plain function
-        if overloads is not None:
-            signature = tuple(dispatcher.typeof_pyval(a) for a in args)
-            compiled = overloads.get(signature)
-            if compiled is not None:
-                self._solve_into = compiled.entry_point
-                return
-        self._solve_into = dispatcher
+    def _new_workspace(self):
+        return make_workspace(self.module.WORKSPACE_SIZE, self.dof)
+
+    @property
+    def _ws(self):
+        """The work space this thread's next solve takes from the pool (tests poison it)."""
+        if not self._workspaces:
+            self._workspaces.append(self._new_workspace())
+        return self._workspaces[-1][0]
 
     # -- kinematics ------------------------------------------------------------------------------
     def fk(self, q) -> np.ndarray:
         """Task value at q: T_base_tool (4, 4) for pose robots, mu (m,) otherwise."""
-        out = np.empty(self._fk_shape)
-        self._kernels.fk(joint_values(self, q), out)
+        out = _empty(self._fk_shape)
+        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
+                and self._finite(q)):
+            q = joint_values(self, q)
+        self._fk(q, out)
+        return out
+
+    def fk_into(self, q, out) -> np.ndarray:
+        """fk(q) written into ``out`` (a writeable C-contiguous float64 array of fk's shape), which
+        is returned: nothing is allocated. For control loops::
+
+            T = np.empty((4, 4))
+            while running:
+                robot.fk_into(read_joints(), T)
+        """
+        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._fk_shape
+                and out.flags.c_contiguous and out.flags.writeable):
+            check_out(out, self._fk_shape, "out")
+        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
+                and self._finite(q)):
+            q = joint_values(self, q)
+        self._fk(q, out)
         return out
 
     def jacobian(self, q) -> np.ndarray:
         """(m, n) Jacobian: d(mu)/dq, or the geometric Jacobian in the base frame [v; omega]."""
-        out = np.empty((self.task_dim, self.dof))
-        self._kernels.jacobian(joint_values(self, q), out)
+        out = _empty(self._jac_shape)
+        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
+                and self._finite(q)):
+            q = joint_values(self, q)
+        self._jacobian(q, out)
+        return out
+
+    def jacobian_into(self, q, out) -> np.ndarray:
+        """jacobian(q) written into ``out`` (a writeable C-contiguous float64 (m, n) array), which is
+        returned: nothing is allocated (see :meth:`fk_into`)."""
+        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._jac_shape
+                and out.flags.c_contiguous and out.flags.writeable):
+            check_out(out, self._jac_shape, "out")
+        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
+                and self._finite(q)):
+            q = joint_values(self, q)
+        self._jacobian(q, out)
         return out
 
     def points(self, q) -> np.ndarray:
         """(k, d) positions of the drawable points (joint origins, tool) at q."""
         out = np.empty(self.module.POINTS_SHAPE)
-        self._kernels.points(joint_values(self, q), out)
+        self._points(joint_values(self, q), out)
         return out
 
     def within_limits(self, q) -> bool:
@@ -130,28 +174,31 @@ class Robot:
         return rng.uniform(self.lower, self.upper)
 
     # -- options -----------------------------------------------------------------------------------
-    def _pack(self, options: IKOptions):
-        """(params, iparams, history) of options for this robot, memoised by the options."""
+    def _solver_of(self, options: IKOptions) -> Solver:
+        """The Solver of options for this robot (its packed params and iparams), memoised."""
         try:
-            return self._packed[options]
+            return self._solvers[options]
         except KeyError:
             pass
         params, iparams = options.to_arrays(self.task_dim)
         if options.weights is not None:
             params[4:] = task_weights(self, options.weights)
-        return self._remember(options, (params, iparams, options.history))
+        solver = Solver(self, options, params, iparams, solve=self._solve_into, workspaces=self._workspaces,
+                        new_workspace=self._new_workspace, with_target=self._with_target,
+                        no_history=self._no_history)
+        return self._remember(options, solver)
 
     def _remember(self, key, value):
-        if len(self._packed) >= _MEMO_SIZE:
-            self._packed.clear()
+        if len(self._solvers) >= _MEMO_SIZE:
+            self._solvers.clear()
         try:
-            self._packed[key] = value
+            self._solvers[key] = value
         except TypeError:  # a keyword value that cannot be hashed (e.g. weights as a list)
             pass
         return value
 
-    def _packed_for(self, options, changes, caller="ik"):
-        """The memoised (params, iparams, history) of ``options`` with keyword ``changes``."""
+    def _solver_for(self, options, changes, caller="ik") -> Solver:
+        """The memoised Solver of ``options`` with keyword ``changes``."""
         if not changes:
             if options is None:
                 return self._default
@@ -159,24 +206,39 @@ class Robot:
         else:
             key = (options, *changes.items())
         try:
-            return self._packed[key]
+            return self._solvers[key]
         except (KeyError, TypeError):
-            return self._remember(key, self._pack(merged(options, changes, caller)))
+            return self._remember(key, self._solver_of(merged(options, changes, caller)))
+
+    def solver(self, options: IKOptions | None = None, **changes) -> Solver:
+        """IK with these options bound (validated and packed now, once): the form for a control
+        loop. ``solver(target, q0=None, q_out=None)`` returns what ``ik`` returns, bit for bit;
+        ``solver.into(target, q0, q_out)`` writes q into q_out and returns the status code,
+        allocating nothing. options / keywords as for :meth:`ik`. See
+        :class:`~ikgen.runtime.bound.Solver` for what each call allocates, and a loop::
+
+            solver = robot.solver(tol=1e-9)
+            q = robot.default_q0.copy()
+            while running:
+                if solver.into(read_target(), q, q) != 0:  # q: the answer, updated in place
+                    handle_miss()
+        """
+        return self._solver_for(options, changes, "solver")
 
     def packed_options(self, options: IKOptions | None = None, **changes) -> tuple[np.ndarray, np.ndarray]:
         """(params, iparams): the loop's arrays for these options, as ``ik`` passes them to
         ``module.solve_into`` (params[4:] holds the task weights). They are the memoised arrays
         themselves: copy them before changing an entry."""
-        params, iparams, _ = self._packed_for(options, changes, "packed_options")
-        return params, iparams
+        solver = self._solver_for(options, changes, "packed_options")
+        return solver.params, solver.iparams
 
     def prepare(self, target, options: IKOptions | None = None, **changes):
         """(target, params, iparams): the arrays ``ik`` passes to ``module.solve_into`` for this
         target (any accepted form) and these options; params[4:] holds the task weights (with the
         mask of a position-only target). Possibly the memoised arrays: copy before changing them."""
-        params, iparams, _ = self._packed_for(options, changes, "prepare")
-        target_arr, params = self._with_target(params, target)
-        return target_arr, params, iparams
+        solver = self._solver_for(options, changes, "prepare")
+        target_arr, params = self._with_target(solver.params, target)
+        return target_arr, params, solver.iparams
 
     def _with_target(self, params, target, batch=False):
         """(target array, params) for a target in any form: checked, converted, and params with
@@ -197,10 +259,15 @@ class Robot:
         q0: (n,) start (default: mid-limits, 0 for continuous joints). options: an
         :class:`~ikgen.runtime.options.IKOptions` (default: ``IKOptions()``); keyword arguments
         are its fields (``ik(T, tol=1e-9)`` is ``ik(T, options=IKOptions(tol=1e-9))``) and
-        override those of ``options`` when both are given."""
-        # A control loop calls ik with the same options every time: the last ones are kept in one
-        # attribute (read and replaced as a whole, so threads see a matching pair) and recognised
-        # without building a memo key; any others come from the memo.
+        override those of ``options`` when both are given. Safe to call from several threads.
+
+        A C-contiguous float64 target of the task's shape and q0 of (n,) go straight to the
+        compiled call, which checks finiteness, the rotation and the limits itself; only when it
+        reports invalid input does the Python validation run, to say what was wrong. For the
+        calls of a control loop, :meth:`solver` and :meth:`ik_into` skip the options step and the
+        allocations."""
+        # A control loop calls ik with the same options every time: the last ones are recognised
+        # by identity without building a memo key; any others come from the memo.
         if changes:
             last = self._last_keywords
             try:
@@ -208,48 +275,40 @@ class Robot:
             except ValueError:  # an array value (e.g. weights) compared with another one
                 same = False
             if same:
-                _, _, params, iparams, history = last
+                solver = last[2]
             else:
-                params, iparams, history = self._packed_for(options, changes)
+                solver = self._solver_for(options, changes)
                 if _hashable(changes):  # an array or a list could change in place before the next call
-                    self._last_keywords = (options, changes, params, iparams, history)
+                    self._last_keywords = (options, changes, solver)
         elif options is None:
-            params, iparams, history = self._default
+            solver = self._default
         else:
             last = self._last_options
             if last[0] is options:
-                _, params, iparams, history = last
+                solver = last[1]
             else:
-                params, iparams, history = self._packed_for(options, changes)
-                self._last_options = (options, params, iparams, history)
-        # Fast path for control loops: C-contiguous float64 arrays of the right shape go straight to
-        # the jitted call, which checks finiteness, the rotation and the limits itself (status
-        # invalid_input); only then is the Python validation run, to say what was wrong.
-        if (type(target) is np.ndarray and target.dtype is _F64 and target.shape == self._fk_shape
-                and target.flags.c_contiguous):
-            target_arr = target
-        else:
-            target_arr, params = self._with_target(params, target)
-        if q0 is None:
-            q0_arr = self.default_q0
-        elif (type(q0) is np.ndarray and q0.dtype is _F64 and q0.shape == self._q_shape
-              and q0.flags.c_contiguous):
-            q0_arr = q0
-        else:
-            q0_arr = start_array(self, q0)
-        q_out = np.empty(self.dof)
-        hist = np.empty((int(iparams[1] + iparams[2] + 1), self.dof + 1)) if history else self._no_history
-        ws = self._ws  # reused: the jitted call holds the GIL, so no two solves share it at once
-        self._solve_into(target_arr, q0_arr, params, iparams, q_out, ws, hist)
-        info = self._info.tolist()
-        if info[0] == _INVALID:
-            target_array(self, target)
-            start_array(self, q0)
-            raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
-        if history:
-            k = int(info[6])
-            return IKResult(q_out, info, hist[:k, :self.dof].copy(), hist[:k, self.dof].copy())
-        return IKResult(q_out, info)
+                solver = self._solver_for(options, changes)
+                self._last_options = (options, solver)
+        return solver.solve(target, q0)
+
+    def ik_into(self, target, q0, q_out, options: IKOptions | None = None) -> int:
+        """Solve fk(q) = target from q0 (None: default_q0) and write q into ``q_out`` (a writeable
+        C-contiguous float64 (n,) array, possibly q0 itself); the status code: 0
+        (``codes.CONVERGED``) when converged, ``codes.STATUS_NAMES[code]`` names it. Nothing is
+        allocated: no q, no result, no info list. The answer is ``ik``'s bit for bit; bad input
+        raises ``ik``'s SolverInputError. For a warm-started control loop::
+
+            q = robot.default_q0.copy()
+            while running:
+                status = robot.ik_into(read_target(), q, q)  # q: the answer, updated in place
+        """
+        if options is None:
+            return self._default.into(target, q0, q_out)
+        last = self._last_into
+        if last[0] is not options:
+            last = (options, self._solver_for(options, {}, "ik_into"))
+            self._last_into = last
+        return last[1].into(target, q0, q_out)
 
     def ik_batch(self, targets, q0=None, *, threads=None, progress=None, options: IKOptions | None = None,
                  **changes) -> BatchResult:
@@ -260,7 +319,8 @@ class Robot:
         threads: numba threads to use (default: all). progress: optional callable(done, total),
         e.g. ``ikgen.progress.Progress("ik")``; the batch then runs in chunks of 4096 problems.
         options / keywords as for :meth:`ik`, except timeout and history (not used here)."""
-        params, iparams, _ = self._pack(_without_timeout(merged(options, changes, "ik_batch", _BATCH_OPTIONS)))
+        solver = self._solver_of(_without_timeout(merged(options, changes, "ik_batch", _BATCH_OPTIONS)))
+        params, iparams = solver.params, solver.iparams
         target_arr, params = self._with_target(params, targets, batch=True)
         count = target_arr.shape[0]
         q0_arr = start_array(self, q0, count)
@@ -303,7 +363,8 @@ class Robot:
         step uses neither the start table nor its restarts."""
         if not (is_real(max_step) and max_step > 0):
             raise SolverInputError(f"max_step: expected a positive number, found {short_repr(max_step)}")
-        params, iparams, _ = self._pack(_without_timeout(merged(options, changes, "ik_path", _BATCH_OPTIONS)))
+        solver = self._solver_of(_without_timeout(merged(options, changes, "ik_path", _BATCH_OPTIONS)))
+        params, iparams = solver.params, solver.iparams
         target_arr, params = self._with_target(params, targets, batch=True)
         previous = start_array(self, q0)
         count = target_arr.shape[0]
@@ -315,15 +376,15 @@ class Robot:
         warm[2] = 0  # first try: from the previous answer only (not from the start table)
         warm[6] = 0  # no start table, and clamped at the limits: a turn back would be a jump
         hist = self._no_history
-        ws = self._ws
+        ws, last, _ = self._new_workspace()  # this call's own: another thread's solves use theirs
         jumps = []
         for k in range(count):
             self._solve_into(target_arr[k], previous, params, warm, q_out[k], ws, hist)
-            restarted = self._info[0] != _CONVERGED
+            restarted = last[0] != _CONVERGED
             if restarted:
                 iparams[3] = seed + k
                 self._solve_into(target_arr[k], previous, params, iparams, q_out[k], ws, hist)
-            info[k] = self._info
+            info[k] = last
             # continuous joints: the representative nearest the previous value
             delta = np.where(self.continuous, (q_out[k] - previous + np.pi) % (2 * np.pi) - np.pi,
                              q_out[k] - previous)
@@ -351,16 +412,18 @@ class Robot:
         each = IKOptions(method="dls", tol=given.tol, max_iter=100 if given.max_iter is None else given.max_iter,
                          max_restarts=0, seed=given.seed, weights=given.weights, frame=given.frame, damping=0.1,
                          step_max=3.0, attempt_iter=50, start_table=False)  # one start each, never the table
-        params, iparams, _ = self._pack(each)
+        solver = self._solver_of(each)
+        params, iparams = solver.params, solver.iparams
         target_arr, params = self._with_target(params, target)
         w = params[4:]  # with the mask of a position-only target
         rng = np.random.default_rng(given.seed)
         starts = np.array([self.random_q(rng) for _ in range(attempts)])
         q_out = np.empty((attempts, self.dof))
         info = np.empty((attempts, 8))
+        ws, last, _ = self._new_workspace()  # this call's own: another thread's solves use theirs
         for i in range(attempts):
-            self._solve_into(target_arr, starts[i], params, iparams, q_out[i], self._ws, self._no_history)
-            info[i] = self._info
+            self._solve_into(target_arr, starts[i], params, iparams, q_out[i], ws, self._no_history)
+            info[i] = last
         batch = BatchResult.from_info(q_out, info)
         found = []
         revolute = np.array([t == "revolute" for t in self.module.JOINT_TYPES])

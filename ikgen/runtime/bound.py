@@ -1,0 +1,244 @@
+"""Solver: IK on one robot with one options object bound, the call a control loop makes.
+
+``robot.solver(options)`` validates and packs the options once; a call then checks only what
+the compiled solve relies on (array type, dtype, shape, C layout), hands the arrays to the
+compiled entry point, and reads back its info vector. Finiteness, proper poses and joint limits
+are checked by the compiled solve itself (status invalid_input); only then does the Python
+validation run, to say what was wrong in the same words as ``robot.ik``.
+
+The fast check of an array is its type, dtype and strides: C-contiguous float64 strides fix
+the number of dimensions and the layout, which is what the compiled entry point relies on to
+read the array; the sizes are checked by the compiled call itself (solve_into refuses a wrong
+size with ValueError before it reads anything), and then the Python validation says what.
+
+Work spaces come from a per-robot pool: a call takes one (``list.pop``), solves in it, reads the
+info back and returns it. A work space is never in two calls at once, whatever the threads,
+signal handlers or callbacks in between, and the pool holds at most as many as ran at once.
+
+No numba here: a robot on a compiled twin uses this module without it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ikgen._text import short_repr
+from ikgen.errors import SolverInputError
+from ikgen.runtime import codes
+from ikgen.runtime.inputs import start_array, target_array
+from ikgen.runtime.results import IKResult
+
+_ndarray = np.ndarray
+_empty = np.empty
+_F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
+_INVALID = float(codes.INVALID)
+_CONVERGED = float(codes.CONVERGED)
+_VECTOR_STRIDES = (8,)  # a float64 vector with these strides is 1-D and C-contiguous
+
+
+def compiled_entry(dispatcher, args):
+    """The compiled entry point of a numba dispatcher for the types of ``args`` (after a call with
+    them): calling it skips the dispatcher's type resolution. None when there is none (a plain
+    function under NUMBA_DISABLE_JIT, or a signature that was not compiled)."""
+    overloads = getattr(dispatcher, "overloads", None)
+    if overloads is None:
+        return None
+    compiled = overloads.get(tuple(dispatcher.typeof_pyval(a) for a in args))
+    return None if compiled is None else compiled.entry_point
+
+
+class FirstCall:
+    """Calls a jitted function through numba's dispatcher (which compiles it or loads it from the
+    cache), then sets ``owner.<attr>`` (and ``self.entry``) to its compiled entry point, so later
+    calls skip the dispatcher. Callers pass only arrays of the types of that first call
+    (C-contiguous float64 / int64), which is what made the dispatcher pick that entry point."""
+
+    __slots__ = ("owner", "attr", "dispatcher", "entry")
+
+    def __init__(self, owner, attr, dispatcher):
+        self.owner, self.attr, self.dispatcher = owner, attr, dispatcher
+        self.entry = None  # set by the first call
+
+    def __call__(self, *args):
+        result = self.dispatcher(*args)
+        entry = compiled_entry(self.dispatcher, args)
+        self.entry = self.dispatcher if entry is None else entry
+        setattr(self.owner, self.attr, self.entry)
+        return result
+
+
+def make_workspace(size: int, dof: int) -> tuple:
+    """(ws, info, q0): the loop's work space, its info vector (a view of ws[:8]) and room for a
+    copy of q0 (when q_out is q0 itself)."""
+    ws = np.empty(size)
+    return ws, ws[:8], np.empty(dof)
+
+
+def describe_array(value) -> str:
+    """What an argument that should have been an output array is, for a message."""
+    if type(value) is not _ndarray:
+        return short_repr(value)
+    flags = value.flags
+    kind = ("" if flags.writeable else "read-only ") + ("" if flags.c_contiguous else "non-contiguous ")
+    return f"a {kind}{value.dtype} array of shape {value.shape}"
+
+
+def check_out(value, shape, what: str):
+    """Refuse an output array the compiled code cannot write in place."""
+    if not (type(value) is _ndarray and value.dtype is _F64 and value.shape == shape and value.flags.c_contiguous
+            and value.flags.writeable):
+        raise SolverInputError(f"{what}: expected a writeable C-contiguous float64 array of shape {shape}, "
+                               f"found {describe_array(value)}")
+
+
+def refuse(robot, target, q0):
+    """Raise the SolverInputError of a solve the compiled code reported invalid_input."""
+    target_array(robot, target)
+    start_array(robot, q0)
+    raise SolverInputError("target or q0: not finite, not a proper pose, or outside the limits")
+
+
+class Solver:
+    """IK on ``robot`` with ``options`` bound: ``robot.solver(options)`` (or with keywords,
+    ``robot.solver(tol=1e-9)``). The options are validated and packed once, when it is made.
+
+    ``solver(target, q0=None, q_out=None)`` (or ``solver.solve``) is ``robot.ik(target, q0,
+    options=options)`` with the same answer bit for bit; it allocates the result's info list and
+    the IKResult, and q unless ``q_out`` is given (the result's q is then q_out itself).
+    ``solver.into(target, q0, q_out)`` writes the answer into ``q_out`` and returns the status
+    code (``codes.CONVERGED``, 0, when converged; ``STATUS_NAMES[code]`` names it): no array, list
+    or result is allocated. q_out: a writeable C-contiguous float64 (n,) array. It may be q0
+    itself (q0 is then copied first, as the solve reads q0 while it writes q_out): two arrays
+    swapped each cycle avoid that copy. It must not otherwise overlap q0 or the target.
+
+    Both accept any target and q0 ``robot.ik`` accepts; a C-contiguous float64 target of the task's
+    shape (and q0 of (n,)) goes to the compiled call as it is. Bad input raises the SolverInputError
+    ``robot.ik`` raises; not converging is a status. Safe to call from several threads at once.
+
+    A control loop::
+
+        solver = robot.solver(IKOptions(tol=1e-9, timeout=1e-3))
+        q, q_next = robot.default_q0.copy(), np.empty(robot.dof)
+        while running:
+            if solver.into(read_target(), q, q_next) != 0:  # the best found when not converged
+                handle_miss()
+            q, q_next = q_next, q
+            send(q)
+    """
+
+    __slots__ = ("robot", "options", "params", "iparams", "history", "_solve", "_first", "_pool", "_new",
+                 "_with_target", "_target_strides", "_q_shape", "_dof", "_q0", "_rows", "_no_history")
+
+    def __init__(self, robot, options, params, iparams, *, solve, workspaces, new_workspace, with_target,
+                 no_history):
+        """Made by the robot (``robot.solver``): solve is its compiled solve_into entry point or the
+        FirstCall that finds it; workspaces its pool and new_workspace() -> a new one;
+        with_target(params, target) -> (target array, params) converts any accepted target."""
+        self.robot = robot
+        self.options = options
+        self.params = params
+        self.iparams = iparams
+        self.history = options.history
+        self._rows = int(iparams[1] + iparams[2] + 1)  # history rows: every iterate and each start
+        self._pool = workspaces
+        self._new = new_workspace
+        self._with_target = with_target
+        self._target_strides = (32, 8) if robot.task == "pose" else _VECTOR_STRIDES  # (4, 4) or (m,)
+        self._q_shape = (robot.dof,)
+        self._dof = robot.dof
+        self._q0 = robot.default_q0
+        self._no_history = no_history
+        self._first = solve
+        if isinstance(solve, FirstCall):
+            self._solve = self._first_solve if solve.entry is None else solve.entry
+        else:
+            self._solve = solve
+
+    def __repr__(self):
+        return f"<ikgen Solver of {self.robot.name!r}: {self.options!r}>"
+
+    def _first_solve(self, *args):
+        first = self._first
+        (first.entry or first)(*args)  # the robot's first solve finds the entry point
+        self._solve = first.entry
+
+    def _checked(self, target, q0):
+        """(target array, q0 array, params): the arrays of any accepted target and q0, checked in
+        full (the path of anything the fast checks did not pass)."""
+        target_arr, params = self._with_target(self.params, target)
+        return target_arr, (self._q0 if q0 is None else start_array(self.robot, q0)), params
+
+    def solve(self, target, q0=None, q_out=None) -> IKResult:
+        """The IKResult of solving fk(q) = target from q0 (None: robot.default_q0), q written into
+        q_out when given (see the class docstring)."""
+        if (type(target) is _ndarray and target.dtype is _F64 and target.strides == self._target_strides
+                and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
+            target_arr, q0_arr, params = target, (self._q0 if q0 is None else q0), self.params
+        else:
+            target_arr, q0_arr, params = self._checked(target, q0)
+        if q_out is None:
+            q_out = _empty(self._dof)
+        else:
+            check_out(q_out, self._q_shape, "q_out")
+        pool = self._pool
+        try:
+            buffers = pool.pop()
+        except IndexError:
+            buffers = self._new()
+        ws, info, q0_copy = buffers
+        if q_out is q0_arr:  # in place: the solve reads q0 while it writes q_out
+            q0_copy[...] = q0_arr
+            q0 = q0_arr = q0_copy
+        hist = _empty((self._rows, self._dof + 1)) if self.history else self._no_history
+        try:
+            self._solve(target_arr, q0_arr, params, self.iparams, q_out, ws, hist)
+        except ValueError:  # an array of the wrong size, refused before anything was read
+            self._checked(target, q0)  # says which
+            raise
+        info = info.tolist()
+        if info[0] == _INVALID:
+            refuse(self.robot, target, q0)  # the work space (holding q0's copy) is dropped
+        pool.append(buffers)
+        if self.history:
+            k = int(info[6])
+            return IKResult(q_out, info, hist[:k, :self._dof].copy(), hist[:k, self._dof].copy())
+        return IKResult(q_out, info)
+
+    __call__ = solve
+
+    def into(self, target, q0, q_out) -> int:
+        """Solve fk(q) = target from q0 (None: robot.default_q0) into q_out; the status code (see
+        the class docstring). History is not recorded here: history=True options are refused."""
+        if self.history:
+            raise SolverInputError("history: into() returns only a status; use robot.ik or solver(...) "
+                                   "for the iterates")
+        if (type(target) is _ndarray and target.dtype is _F64 and target.strides == self._target_strides
+                and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
+            target_arr, q0_arr, params = target, (self._q0 if q0 is None else q0), self.params
+        else:
+            target_arr, q0_arr, params = self._checked(target, q0)
+        if not (type(q_out) is _ndarray and q_out.dtype is _F64 and q_out.strides == _VECTOR_STRIDES
+                and q_out.flags.writeable):
+            check_out(q_out, self._q_shape, "q_out")
+        pool = self._pool
+        try:
+            buffers = pool.pop()
+        except IndexError:
+            buffers = self._new()
+        ws, info, q0_copy = buffers
+        if q_out is q0_arr:  # in place: the solve reads q0 while it writes q_out
+            q0_copy[...] = q0_arr
+            q0 = q0_arr = q0_copy
+        try:
+            self._solve(target_arr, q0_arr, params, self.iparams, q_out, ws, self._no_history)
+        except ValueError:  # an array of the wrong size, refused before anything was read
+            check_out(q_out, self._q_shape, "q_out")  # says which
+            self._checked(target, q0)
+            raise
+        status = info.item(0)
+        if status == _CONVERGED:
+            pool.append(buffers)
+            return 0
+        if status == _INVALID:
+            refuse(self.robot, target, q0)  # the work space (holding q0's copy) is dropped
+        pool.append(buffers)
+        return int(status)

@@ -142,6 +142,31 @@ class IkgenFacade:
         return res.q, res.iterations
 
 
+class IkgenSolver(IkgenFacade):
+    label = "ikgen `solver(target, q0)`, solver = `robot.solver(tol=1e-10)` (options bound once)"
+
+    def __init__(self, robot, ctx):
+        super().__init__(robot, ctx)
+        self.solver = robot.solver(tol=1e-10)
+
+    def call(self, target, q0):
+        return self.solver(target, q0)
+
+
+class IkgenInto(IkgenFacade):
+    label = "ikgen `robot.ik_into(target, q0, q_out, options)` (no allocation)"
+
+    def __init__(self, robot, ctx):
+        super().__init__(robot, ctx)
+        self.options, self.q_out = ikgen.IKOptions(tol=1e-10), np.empty(robot.dof)
+
+    def call(self, target, q0):
+        return self.robot.ik_into(target, q0, self.q_out, self.options)
+
+    def post(self, status):
+        return self.q_out.copy(), None
+
+
 class IkgenTwin(IkgenFacade):
     label = "ikgen `robot.ik` on the compiled twin (`ikgen compile`)"
 
@@ -714,13 +739,13 @@ def main(argv=None):
         wq, ws, wt = problems(robot, WARMUP, args.seed + 1000)
         ctx = {"path": str(path), "targets": targets, "starts": q_start, "q_target": q_target, "notes": notes,
                "warm": {"targets": wt, "starts": ws, "q_target": wq}, "interleave": interleave}
-        solvers = [IkgenFacade, IkgenRaw, IkgenRawEntry]
+        solvers = [IkgenFacade, IkgenSolver, IkgenInto, IkgenRaw, IkgenRawEntry]
         if name in PEER_ROBOTS and not args.skip_peers:
             urdf, base, tip = PEER_ROBOTS[name]
             ctx.update(urdf=str(ROOT / urdf) if urdf else planar_urdf, base=base, tip=tip)
             solvers += [RtbLM, RtbLMSingle, TracIK, TracIK1ms, Ikpy, PinocchioDLS, PinocchioDLSClamp]
         if name in PEER_ROBOTS and not args.no_compiled:
-            solvers.insert(3, IkgenTwin)
+            solvers.insert(5, IkgenTwin)
         if not args.skip_baselines:
             solvers += [SympyBaseline, FiniteDiffBaseline]
         rows, data = [], {"dof": robot.dof, "task": robot.task, "n": n, "solvers": {}}

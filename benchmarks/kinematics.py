@@ -126,6 +126,7 @@ def rows_for(robot, path, qs, args, notes):
     jac_out = np.empty((robot.task_dim, robot.dof))
     kernels = robot.module
     rows = [("ikgen `robot.fk(q)`", "fk", robot.fk, None),
+            ("ikgen `robot.fk_into(q, out)` (preallocated out)", "fk", robot.fk_into, fk_out),
             ("ikgen kernel `module.fk(q, out)` (numba dispatcher, preallocated out)", "fk", kernels.fk, fk_out)]
     twin = None
     if not args.no_compiled:
@@ -136,6 +137,7 @@ def rows_for(robot, path, qs, args, notes):
     if twin is not None:
         rows.append(("ikgen `robot.fk(q)` on the compiled twin", "fk", twin.fk, None))
     rows += [("ikgen `robot.jacobian(q)`", "jacobian", robot.jacobian, None),
+             ("ikgen `robot.jacobian_into(q, out)` (preallocated out)", "jacobian", robot.jacobian_into, jac_out),
              ("ikgen kernel `module.jacobian(q, out)` (numba dispatcher, preallocated out)", "jacobian",
               kernels.jacobian, jac_out)]
     if twin is not None:

@@ -26,7 +26,7 @@ def assert_ran(proc):
 
 
 def test_every_example_has_a_test():
-    tested = {"lecture_newton", "ur5_full_pose", "control_loop", "batch"}
+    tested = {"lecture_newton", "ur5_full_pose", "control_loop", "control_loop_into", "batch"}
     assert {p.stem for p in EXAMPLES.glob("*.py")} == tested
 
 
@@ -56,6 +56,15 @@ def test_control_loop_follows_the_circle_in_small_joint_steps():
     assert "0 not converged" in out
     step = float(re.search(r"max joint step between cycles: (\S+) rad", out).group(1))
     assert step < 0.1  # warm starts stay on the same branch
+    assert re.search(r"solve time: median \S+ us", out)
+
+
+def test_control_loop_into_follows_the_circle_without_allocating_per_cycle():
+    out = assert_ran(run_example("control_loop_into"))
+    assert "0 not converged" in out
+    step, error = map(float, re.search(r"max joint step between cycles: (\S+) rad; max position error: (\S+) m",
+                                       out).groups())
+    assert step < 0.1 and error < 1e-9
     assert re.search(r"solve time: median \S+ us", out)
 
 

@@ -3,7 +3,10 @@
 fk, jacobian and points evaluate the module's kernels; ik, ik_batch, ik_path and ik_all check
 their inputs (``inputs``), take their settings as one ``IKOptions`` (``options``; keyword
 arguments are a shorthand) and make one jitted call per problem. Bad requests raise
-:class:`~ikgen.errors.SolverInputError`; not converging is a result (``results``).
+:class:`~ikgen.errors.SolverInputError`; not converging is a result (``results``). A control
+loop binds its options once (``solver``, ``ik_into``; ``bound``) and writes answers into its own
+arrays (``fk_into``, ``jacobian_into``). Every method may be called from several threads at once:
+a robot's only mutable state is its memo of options and its pool of work spaces (``bound``).
 
 This module does not import numba: a robot backed by a compiled twin (``ikgen.runtime.twin``)
 starts without it. The jitted checks come from the robot's module (``_CHECKS`` of a twin, or

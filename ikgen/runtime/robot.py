@@ -1,6 +1,6 @@
 """Robot: the Python facade over a generated module (or its compiled twin).
 
-fk, jacobian and points evaluate the module's kernels; ik, ik_batch, ik_path and ik_all check
+fk, jacobian and points evaluate the module's kernels (``kinematics``); ik, ik_batch, ik_path and ik_all check
 their inputs (``inputs``), take their settings as one ``IKOptions`` (``options``; keyword
 arguments are a shorthand) and make one jitted call per problem. Bad requests raise
 :class:`~ikgen.errors.SolverInputError`; not converging is a result (``results``). A control
@@ -19,14 +19,12 @@ import numpy as np
 from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
 from ikgen.runtime import codes
-from ikgen.runtime.bound import FirstCall, Solver, check_out, make_workspace
-from ikgen.runtime.inputs import joint_values, module_checks, start_array, target_array, task_weights
+from ikgen.runtime.bound import FirstCall, Solver, make_workspace
+from ikgen.runtime.inputs import module_checks, start_array, target_array, task_weights
+from ikgen.runtime.kinematics import Kinematics
 from ikgen.runtime.options import DEFAULT_OPTIONS, OPTION_NAMES, IKOptions, is_int, is_real, merged
 from ikgen.runtime.results import BatchResult, IKResult, PathResult
 
-_ndarray = np.ndarray
-_empty = np.empty
-_F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
 _CONVERGED = float(codes.CONVERGED)
 # what each many-problem method takes of the options as keywords (the others do not apply there)
 _BATCH_OPTIONS = tuple(name for name in OPTION_NAMES if name not in ("timeout", "history"))
@@ -47,7 +45,7 @@ def _without_timeout(options: IKOptions) -> IKOptions:
     return options.replace(timeout=None, history=False) if options.timeout is not None or options.history else options
 
 
-class Robot:
+class Robot(Kinematics):
     """A robot backed by a generated module (``ikgen.load`` or ``generated.<name>.robot``).
 
     Attributes: name, dof, joint_names, lower/upper (n,) limits, continuous (n,) bool,
@@ -113,60 +111,6 @@ class Robot:
         if not self._workspaces:
             self._workspaces.append(self._new_workspace())
         return self._workspaces[-1][0]
-
-    # -- kinematics ------------------------------------------------------------------------------
-    def fk(self, q) -> np.ndarray:
-        """Task value at q: T_base_tool (4, 4) for pose robots, mu (m,) otherwise."""
-        out = _empty(self._fk_shape)
-        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
-                and self._finite(q)):
-            q = joint_values(self, q)
-        self._fk(q, out)
-        return out
-
-    def fk_into(self, q, out) -> np.ndarray:
-        """fk(q) written into ``out`` (a writeable C-contiguous float64 array of fk's shape), which
-        is returned: nothing is allocated. For control loops::
-
-            T = np.empty((4, 4))
-            while running:
-                robot.fk_into(read_joints(), T)
-        """
-        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._fk_shape
-                and out.flags.c_contiguous and out.flags.writeable):
-            check_out(out, self._fk_shape, "out")
-        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
-                and self._finite(q)):
-            q = joint_values(self, q)
-        self._fk(q, out)
-        return out
-
-    def jacobian(self, q) -> np.ndarray:
-        """(m, n) Jacobian: d(mu)/dq, or the geometric Jacobian in the base frame [v; omega]."""
-        out = _empty(self._jac_shape)
-        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
-                and self._finite(q)):
-            q = joint_values(self, q)
-        self._jacobian(q, out)
-        return out
-
-    def jacobian_into(self, q, out) -> np.ndarray:
-        """jacobian(q) written into ``out`` (a writeable C-contiguous float64 (m, n) array), which is
-        returned: nothing is allocated (see :meth:`fk_into`)."""
-        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._jac_shape
-                and out.flags.c_contiguous and out.flags.writeable):
-            check_out(out, self._jac_shape, "out")
-        if not (type(q) is _ndarray and q.dtype is _F64 and q.shape == self._q_shape and q.flags.c_contiguous
-                and self._finite(q)):
-            q = joint_values(self, q)
-        self._jacobian(q, out)
-        return out
-
-    def points(self, q) -> np.ndarray:
-        """(k, d) positions of the drawable points (joint origins, tool) at q."""
-        out = np.empty(self.module.POINTS_SHAPE)
-        self._points(joint_values(self, q), out)
-        return out
 
     def within_limits(self, q) -> bool:
         q = np.asarray(q, dtype=float)

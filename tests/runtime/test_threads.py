@@ -12,7 +12,7 @@ import pytest
 from ikgen import IKOptions
 
 THREADS = 8
-CALLS_PER_THREAD = 40
+CALLS_PER_THREAD = 150
 QUICK = IKOptions(max_iter=300, max_restarts=5)  # unreachable targets give up after 300 iterations
 
 

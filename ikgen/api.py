@@ -49,8 +49,9 @@ class BuildResult:
 
 def build(paths, out_dir="generated", base=None, tip=None, progress=None):
     """Generate ``out_dir/<name>.py`` for each robot file. All files are parsed and rendered
-    before anything is written, so a bad file leaves every generated file as it was."""
-    from ikgen.codegen.write import write_if_changed
+    before anything is written, so a bad file leaves every generated file as it was; a file in
+    the way that ikgen did not generate is refused (CodegenError), never overwritten."""
+    from ikgen.codegen.write import check_replaceable, write_if_changed
 
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
@@ -65,6 +66,8 @@ def build(paths, out_dir="generated", base=None, tip=None, progress=None):
                                    "generated modules are named after the robot, so names must differ")
         names[spec.name] = os.fspath(path)
         rendered.append((os.fspath(path), os.path.join(out_dir, f"{spec.name}.py"), text))
+    for _, out, _ in rendered:  # before anything is written: a refused file leaves every file as it was
+        check_replaceable(out)
     return [BuildResult(src, out, write_if_changed(out, text)) for src, out, text in rendered]
 
 

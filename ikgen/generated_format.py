@@ -77,6 +77,13 @@ def _is_hex(value: str) -> bool:
     return len(value) == 64 and _HEX.issuperset(value)
 
 
+def is_generated(text: str) -> bool:
+    """Whether the file carries ikgen's "DO NOT EDIT" line: what lets ``ikgen build`` replace it
+    (a generated file edited by hand or of another format is still ikgen's; any other file is
+    not, and is never overwritten)."""
+    return text.startswith(_MARK + "\n") or ("\n" + _MARK + "\n") in text
+
+
 def parse_header(text: str) -> Header:
     """The header of a generated file, read without checking the file hash; FormatError when
     the file does not start with a header of this format."""

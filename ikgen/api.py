@@ -6,7 +6,8 @@ from dataclasses import dataclass
 
 from ikgen.errors import DescriptionError, IkgenError, StaleGeneratedError
 from ikgen.generated_format import FORMAT_VERSION, FormatError, verify
-from ikgen.loading import cache_dir, cache_path, import_generated, read_generated, read_text  # noqa: F401
+from ikgen.loading import (cache_dir, cache_path, check_cache_entry, import_generated, private_cache_dir,  # noqa: F401
+                           read_generated, read_text)
 
 ROBOT_SUFFIXES = (".yaml", ".yml", ".urdf")
 
@@ -147,21 +148,27 @@ def load(path, base=None, tip=None, compiled=False):
 
 def cached_module(path, base=None, tip=None):
     """The path of a robot file's generated module in the content-addressed cache (what
-    ``load`` imports), generating it first when it is missing or damaged."""
+    ``load`` imports), generating it first when it is missing, damaged or of another spec or
+    runtime; IkgenError when the cache folder, the module or its cache files belong to another
+    user or others can write them."""
     from ikgen.code_hash import generator_sha256
     from ikgen.codegen.write import write_if_changed
     from ikgen.runtime import RUNTIME_SHA256
 
     spec = read_spec(path, base=base, tip=tip)
     target = cache_path(spec.name, str(FORMAT_VERSION), spec.sha256(), RUNTIME_SHA256, generator_sha256())
+    private_cache_dir()
     if os.path.exists(target):
+        check_cache_entry(target)  # what others can write is refused, even when it looks intact
         try:
-            read_generated(target)
-            return target
+            header = read_generated(target)[1]
+            if header.source_sha256 == spec.sha256() and header.runtime_sha256 == RUNTIME_SHA256:
+                return target
         except StaleGeneratedError:
             pass  # a damaged cache entry: regenerate it below
     from ikgen.codegen.render import render_module
     from ikgen.symbolic.model import build_model
 
     write_if_changed(target, render_module(spec, build_model(spec), os.path.basename(path)))
+    check_cache_entry(target)
     return target

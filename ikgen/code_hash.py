@@ -27,7 +27,8 @@ import sys
 import time
 
 from ikgen.generated_format import code_sha256
-from ikgen.loading import cache_dir
+from ikgen.errors import IkgenError
+from ikgen.loading import cache_dir, check_private, private_cache_dir
 
 PACKAGE = os.path.dirname(os.path.abspath(__file__))
 _SCHEME = 1  # part of the cache key: raise it when what a hash covers changes
@@ -151,12 +152,13 @@ def _cached(kind, paths, compute) -> str:
     store = os.path.join(cache_dir(), "code-sha256",
                          f"{kind}-{hashlib.sha256(PACKAGE.encode()).hexdigest()[:16]}.json")
     try:
+        check_private(store)  # a hash others could write would let a stale module pass for fresh
         with open(store, encoding="utf-8") as fh:
             entry = json.load(fh)
         if entry.get("key") == key and isinstance(entry.get("sha256"), str):
             _memo[key] = entry["sha256"]
             return entry["sha256"]
-    except (OSError, ValueError):
+    except (OSError, ValueError, IkgenError):
         pass
     value = compute(paths)
     newest = max((mtime for _, mtime, _ in stats), default=0)
@@ -167,14 +169,14 @@ def _cached(kind, paths, compute) -> str:
 
 
 def _store(path, entry) -> None:
-    """Write the cache entry atomically; a cache folder that cannot be written is no error."""
+    """Write the cache entry atomically; a cache folder that cannot be written (or that others
+    can write) is no error: the hash is computed again next time."""
     import tempfile  # only on a cache miss: a module import should not pay for it
 
-    folder = os.path.dirname(path)
     try:
-        os.makedirs(folder, exist_ok=True)
+        folder = private_cache_dir(os.path.basename(os.path.dirname(path)))
         fd, tmp = tempfile.mkstemp(prefix=".code-sha256-", suffix=".tmp", dir=folder)
-    except OSError:
+    except (OSError, IkgenError):
         return
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:

@@ -6,7 +6,10 @@ from __future__ import annotations
 import hashlib
 import importlib
 import importlib.util
+import itertools
 import os
+import shlex
+import stat
 import sys
 
 from ikgen.errors import IkgenError, StaleGeneratedError
@@ -19,6 +22,51 @@ def cache_dir() -> str:
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "ikgen")
 
 
+def private_cache_dir(*parts: str) -> str:
+    """The cache folder, or its sub-folder ``parts``: created when missing (with no write access
+    for others whatever the umask) and checked with ``check_private``, each level."""
+    folder = cache_dir()
+    for folder in itertools.accumulate(parts, os.path.join, initial=folder):
+        if not os.path.isdir(folder):
+            try:
+                os.makedirs(folder, exist_ok=True)
+                os.chmod(folder, 0o755)
+            except OSError as exc:
+                raise IkgenError(f"{folder}: cannot create the cache folder: {exc.strerror}; set IKGEN_CACHE_DIR "
+                                 "to a folder of your own") from None
+        check_private(folder)
+    return folder
+
+
+def check_cache_entry(path) -> None:
+    """check_private for a generated module in the cache folder, the folder, the __pycache__
+    folder in it (created here, so that neither Python nor numba creates it with the umask's
+    mode) and the module's bytecode and numba cache files there: each is loaded on import."""
+    pycache = private_cache_dir("__pycache__")
+    check_private(path)
+    stem = os.path.splitext(os.path.basename(path))[0] + "."
+    with os.scandir(pycache) as entries:
+        for entry in entries:
+            if entry.name.startswith(stem):
+                check_private(entry.path)
+
+
+def check_private(path) -> None:
+    """IkgenError unless ``path`` (a cache folder or file ikgen is about to trust) belongs to this
+    user and no one else can write it: what the cache holds is imported, so whoever can write it
+    could run code in every program that loads a robot."""
+    try:
+        st = os.stat(path)
+    except OSError as exc:
+        raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
+    if st.st_uid != os.getuid():
+        raise IkgenError(f"{path}: belongs to another user (uid {st.st_uid}); ikgen imports only cache files it "
+                         "wrote: set IKGEN_CACHE_DIR to a folder of your own")
+    if stat.S_IMODE(st.st_mode) & 0o022:
+        raise IkgenError(f"{path}: can be written by other users, so ikgen imports nothing from it; "
+                         f"run: chmod go-w {shlex.quote(os.fspath(path))}")
+
+
 def cache_path(name: str, *key_parts: str) -> str:
     """Where the cache keeps the generated module of robot ``name`` under the given key."""
     key = hashlib.sha256("|".join(key_parts).encode()).hexdigest()[:16]
@@ -26,10 +74,10 @@ def cache_path(name: str, *key_parts: str) -> str:
 
 
 def module_name(path) -> str:
-    """One name per file: numba's cache records the module name of code that needs a Python
-    environment (the parallel batch solver), so a file imported under two names would fail to
-    load its own cache. A file that is importable as ``<package>.<stem>`` (e.g. generated.ur5)
-    keeps that name; any other file gets a name derived from its absolute path."""
+    """The name ``ikgen.load`` imports the file at ``path`` under. A file that is importable as
+    ``<package>.<stem>`` (e.g. generated.ur5) keeps that name, so it shares numba's cache files
+    with ``from generated import ur5`` (numba keeps one set per module name: ikgen.numba_cache);
+    any other file gets a name derived from its absolute path, the same in every process."""
     path = os.path.abspath(path)
     folder, stem = os.path.split(os.path.splitext(path)[0])
     package = os.path.basename(folder)

@@ -17,7 +17,7 @@ import warnings
 import numpy as np
 
 from ikgen.errors import IkgenError
-from ikgen.loading import import_generated, read_generated
+from ikgen.loading import import_generated, private_cache_dir, read_generated
 from ikgen.runtime.twin import ARRAYS, CONSTANTS, META, TWIN_FORMAT, extension_name, twin_dir
 
 INSTALL_HINT = "pip install 'ikgen[compile]'"
@@ -90,7 +90,8 @@ def _exports(module):
             "points": points, "all_finite": all_finite, "poses_ok": poses_ok, "first_outside": first_outside}
 
 
-def _meta(module, path, header):
+def twin_meta(module, path, header):
+    """The meta.json of the twin of ``module`` (the generated module at ``path``)."""
     meta = {"twin_format": TWIN_FORMAT, "file_sha256": header.file_sha256, "generated": os.path.abspath(path)}
     for name in CONSTANTS:
         value = getattr(module, name)
@@ -114,8 +115,7 @@ def compile_twin(path, stage=None):
     stage("importing the generated module (numba JIT)")
     module = import_generated(path)
     stage("compiling the extension (numba.pycc)")
-    parent = os.path.dirname(folder)
-    os.makedirs(parent, exist_ok=True)
+    parent = private_cache_dir("compiled")  # twin_dir's parent, created private and checked
     work = tempfile.mkdtemp(prefix=".building-", dir=parent)
     os.chmod(work, 0o755)  # mkdtemp makes it private; the cache is readable like numba's
     try:
@@ -132,8 +132,11 @@ def compile_twin(path, stage=None):
             raise IkgenError(f"{path}: compiling the twin failed ({detail}); it needs a C compiler (gcc) and the "
                              "Python headers (Debian: apt install gcc python3-dev)") from None
         with open(os.path.join(work, META), "w", encoding="utf-8") as fh:
-            json.dump(_meta(module, path, header), fh, indent=1, sort_keys=True)
+            json.dump(twin_meta(module, path, header), fh, indent=1, sort_keys=True)
             fh.write("\n")
+        for name in os.listdir(work):  # the compiler and linker write with the umask's mode
+            file = os.path.join(work, name)
+            os.chmod(file, os.stat(file).st_mode & ~0o022)
         try:
             os.rename(work, folder)
         except OSError:  # another process finished the same twin first: keep theirs

@@ -33,7 +33,7 @@ import sys
 import numpy as np
 
 from ikgen.errors import IkgenError
-from ikgen.loading import cache_dir, import_generated, read_generated
+from ikgen.loading import cache_dir, check_private, import_generated, read_generated
 from ikgen.runtime import RUNTIME_SHA256
 from ikgen.runtime.robot import Robot
 
@@ -148,6 +148,55 @@ def _compile_in_subprocess(path, stage):
         raise IkgenError(lines[-1].removeprefix("ikgen: error: "))
 
 
+def _valid_constant(name, value, meta) -> bool:
+    """Whether ``value`` can be the constant ``name`` of a twin with meta ``meta`` (JSON types)."""
+    def ints(v):
+        return isinstance(v, list) and all(type(x) is int and x >= 0 for x in v)
+
+    def strs(v):
+        return isinstance(v, list) and all(isinstance(x, str) for x in v)
+
+    if name in ("FORMAT_VERSION", "DOF", "TASK_DIM", "WORKSPACE_SIZE"):
+        return type(value) is int and value >= 0
+    if name == "HOLD_AT_LIMITS":
+        return type(value) is bool
+    if name == "TASK":
+        return value in ("pose", "vector")
+    if name == "POINTS_SHAPE":
+        return ints(value) and len(value) == 2
+    if name == "OPS":
+        return isinstance(value, dict) and ints(list(value.values()))
+    if name in ARRAYS:
+        scalar = bool if ARRAYS[name] == "bool" else (int, float)
+        return (isinstance(value, list) and len(value) == meta["DOF"]
+                and all(isinstance(x, scalar) and (ARRAYS[name] == "bool" or type(x) is not bool) for x in value))
+    if name in TUPLES:
+        return strs(value)
+    return isinstance(value, str)
+
+
+def read_meta(meta_path, folder, path) -> dict:
+    """The twin's meta.json, checked for every key and type the loader reads; IkgenError (one
+    line, naming the fix) when it is truncated, not JSON or not what ``ikgen compile`` writes."""
+    damaged = f"{folder}: the compiled twin's {META} is damaged ({{}}); delete the folder and run: ikgen compile {path}"
+    try:
+        with open(meta_path, "rb") as fh:
+            meta = json.loads(fh.read(1 << 20).decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise IkgenError(damaged.format(f"not JSON: {str(exc).splitlines()[0][:80]}")) from None
+    if not isinstance(meta, dict):
+        raise IkgenError(damaged.format(f"a JSON {type(meta).__name__}, not an object"))
+    if meta.get("twin_format") != TWIN_FORMAT or not isinstance(meta.get("file_sha256"), str):
+        raise IkgenError(f"{folder}: does not belong to {path} (a damaged cache entry); delete the folder and "
+                         f"run: ikgen compile {path}")
+    for name in CONSTANTS + tuple(ARRAYS):
+        if name not in meta:
+            raise IkgenError(damaged.format(f"no {name}"))
+        if not _valid_constant(name, meta[name], meta):  # DOF is checked before the arrays of its length
+            raise IkgenError(damaged.format(f"{name} is {str(meta[name])[:40]!r}"))
+    return meta
+
+
 def load_twin(path, compile_missing=True, stage=None):
     """The :class:`CompiledModule` of the generated module at ``path``, compiling it first (in a
     child process) when it is not in the cache (``compile_missing``; else IkgenError)."""
@@ -162,9 +211,10 @@ def load_twin(path, compile_missing=True, stage=None):
         _compile_in_subprocess(path, stage)
         if not os.path.exists(meta_path):
             raise IkgenError(f"{path}: ikgen compile ran but left no twin in {folder}")
-    with open(meta_path, encoding="utf-8") as fh:
-        meta = json.load(fh)
-    if meta.get("twin_format") != TWIN_FORMAT or meta.get("file_sha256") != header.file_sha256:
+    for trusted in (os.path.dirname(folder), folder, meta_path):
+        check_private(trusted)  # the extension is loaded from here: nobody else may write it
+    meta = read_meta(meta_path, folder, path)
+    if meta["file_sha256"] != header.file_sha256:
         raise IkgenError(f"{folder}: does not belong to {path} (a damaged cache entry); delete the folder and "
                          f"run: ikgen compile {path}")  # checked before any of its code is loaded
     name = extension_name(folder)
@@ -175,6 +225,7 @@ def load_twin(path, compile_missing=True, stage=None):
         if spec is None or not os.path.exists(so):
             raise IkgenError(f"{folder}: the compiled twin is incomplete (no {os.path.basename(so)}); "
                              f"delete the folder and run: ikgen compile {path}")
+        check_private(so)
         extension = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(extension)
         sys.modules[name] = extension

@@ -18,8 +18,8 @@ RUNTIME_SHA256 = runtime_sha256()
 
 def check_module(path: str, module_sha256: str, source: str) -> None:
     """Raise StaleGeneratedError when the generated module at ``path`` differs anywhere from what
-    was generated or was built against another runtime (run by every generated module as it is
-    imported)."""
+    was generated or was built against another runtime, else register it with ikgen.numba_cache
+    (run by every generated module as it is imported, before its functions are decorated)."""
     try:
         with open(path, encoding="utf-8") as fh:
             verify(fh.read())
@@ -32,3 +32,6 @@ def check_module(path: str, module_sha256: str, source: str) -> None:
         raise StaleGeneratedError(
             f"{path}: generated for another ikgen runtime (runtime-sha256 {module_sha256[:12]}, "
             f"this ikgen has {RUNTIME_SHA256[:12]}); regenerate it: ikgen build {source}")
+    from ikgen.numba_cache import register  # the module imports numba already; the twin loader does not
+
+    register(path)  # numba's cache files of this module, one set per module name

@@ -1,0 +1,51 @@
+"""One generated file imported by different routes (as a package module, by path from another
+folder) shares numba's cache folder: every route works after every other, in fresh processes."""
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+
+from tests.helpers import GENERATED, run_python
+
+PROBE = """
+import json, sys
+{load}
+q = robot.ik([1.0, 1.0], q0=[0.3, 0.4])
+print(json.dumps({{"name": robot.module.__name__, "fk": robot.fk([0.1, 0.2]).tolist(), "converged": q.converged,
+                  "reached": robot.fk(q.q).tolist(), "modules": [m for m in sys.modules if m.endswith("planar2r")]}}))
+"""
+ROUTES = {
+    # cwd: the project; the module is generated.planar2r
+    "package": ("project", "from generated import planar2r\nrobot = planar2r.robot"),
+    # cwd: another folder; ikgen names the module after its path
+    "load by path": ("elsewhere", "import ikgen\nrobot = ikgen.load({module!r})"),
+}
+
+
+def _run(project, route):
+    where, load = ROUTES[route]
+    module = str(project / "generated" / "planar2r.py")
+    proc = run_python(PROBE.format(load=load.format(module=module)), cwd=project / where if where != "project"
+                      else project, env={"NUMBA_CACHE_DIR": ""})
+    assert proc.returncode == 0, f"{route}: {proc.stderr.strip().splitlines()[-1:]}"
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("first,second", [("package", "load by path"), ("load by path", "package")])
+def test_each_import_route_works_after_the_other_in_fresh_processes(tmp_path, first, second):
+    project = tmp_path / "project"
+    (project / "elsewhere").mkdir(parents=True)
+    (project / "generated").mkdir()
+    for name in ("__init__.py", "planar2r.py"):
+        shutil.copy(GENERATED / name, project / "generated" / name)
+    names = set()
+    for route in (first, second, first):
+        answer = _run(project, route)
+        names.add(answer["name"])
+        assert answer["modules"] == [answer["name"]], route  # no other copy of the module was imported
+        assert answer["fk"] == pytest.approx([1.95034065, 0.39535362], abs=1e-8), route
+        assert answer["converged"] and answer["reached"] == pytest.approx([1.0, 1.0], abs=1e-9), route
+    assert "generated.planar2r" in names and len(names) == 2

@@ -158,3 +158,14 @@ def test_a_twin_others_can_write_or_another_user_owns_is_refused(fake_twin, cach
     with pytest.raises(IkgenError) as caught:
         twin.load_twin(path, compile_missing=False)
     _one_line(caught, "belongs to another user")
+
+
+def test_the_cli_refuses_a_cache_others_can_write_in_one_line_exit_2(cache):
+    from tests.helpers import run_cli
+
+    cache.mkdir()
+    cache.chmod(0o777)
+    proc = run_cli("solve", PLANAR, "--target", "1", "1", env={"IKGEN_CACHE_DIR": str(cache)})
+    assert proc.returncode == 2 and proc.stdout == "", proc.stdout + proc.stderr
+    assert proc.stderr == f"ikgen: error: {cache}: can be written by other users, so ikgen imports nothing from " \
+                          f"it; run: chmod go-w {cache}\n"

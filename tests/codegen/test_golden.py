@@ -252,3 +252,22 @@ def test_a_long_source_label_gives_a_loadable_module(tmp_path):
     assert module.SOURCE == label and f"# Source: {label}\n" in open(result.output).read()
     assert module.robot.fk([0.0, 0.0]).tolist() == [2.0, 0.0]
     assert ikgen.check([str(robot)], out_dir=str(project / "generated")) == []
+
+
+def test_a_1000_character_relative_path_builds_checks_and_imports_through_the_cli(tmp_path):
+    project = _project(tmp_path)
+    relative = os.path.join("robots", *(c * 250 for c in "abcd"), "planar2r.yaml")
+    assert len(relative) > 1000
+    os.makedirs(project / os.path.dirname(relative))
+    shutil.move(project / "robots" / "planar2r.yaml", project / relative)
+    package = project / "generated"
+    package.mkdir()
+    (package / "__init__.py").write_text("")
+    built = run_cli("build", relative, "--quiet", cwd=project)
+    assert built.returncode == 0 and built.stderr == "", built.stderr
+    checked = run_cli("check", relative, cwd=project)
+    assert checked.returncode == 0, checked.stdout + checked.stderr
+    imported = subprocess.run([sys.executable, "-c", "from generated import planar2r; print(planar2r.SOURCE)"],
+                              cwd=project, env=dict(os.environ, PYTHONPATH=str(project) + os.pathsep + str(ROOT)),
+                              capture_output=True, text=True)
+    assert imported.returncode == 0 and imported.stdout.strip() == relative.replace(os.sep, "/"), imported.stderr

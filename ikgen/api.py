@@ -4,7 +4,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from ikgen.errors import DescriptionError, IkgenError, StaleGeneratedError
+from ikgen.errors import CodegenError, DescriptionError, IkgenError, StaleGeneratedError
 from ikgen.generated_format import FORMAT_VERSION, FormatError, verify
 from ikgen.loading import (cache_dir, cache_path, check_cache_entry, import_generated, private_cache_dir,  # noqa: F401
                            read_generated, read_text)
@@ -41,6 +41,16 @@ def render(path, out_dir="generated", base=None, tip=None, stage=None):
     return spec, render_module(spec, model, _source_label(path, out_dir))
 
 
+def module_file(folder, name) -> str:
+    """``folder/<name>.py``; CodegenError when ``name`` could not be a module of its own there
+    (not an identifier, e.g. holding a newline or a path separator, or a dunder name such as
+    __init__), whatever the robot file's reader let through."""
+    if not (isinstance(name, str) and name.isidentifier() and not name.startswith("__")):
+        raise CodegenError(f"robot name {name!r}: cannot name a generated module (a Python identifier not starting "
+                           "with __ is needed); rename the robot")
+    return os.path.join(folder, f"{name}.py")
+
+
 @dataclass
 class BuildResult:
     source: str
@@ -66,7 +76,7 @@ def build(paths, out_dir="generated", base=None, tip=None, progress=None):
             raise DescriptionError(os.fspath(path), "name", f"'{spec.name}' is also the name of {names[spec.name]}; "
                                    "generated modules are named after the robot, so names must differ")
         names[spec.name] = os.fspath(path)
-        rendered.append((os.fspath(path), os.path.join(out_dir, f"{spec.name}.py"), text))
+        rendered.append((os.fspath(path), module_file(out_dir, spec.name), text))
     for _, out, _ in rendered:  # before anything is written: a refused file leaves every file as it was
         check_replaceable(out)
     return [BuildResult(src, out, write_if_changed(out, text)) for src, out, text in rendered]
@@ -156,6 +166,7 @@ def cached_module(path, base=None, tip=None):
     from ikgen.runtime import RUNTIME_SHA256
 
     spec = read_spec(path, base=base, tip=tip)
+    module_file(cache_dir(), spec.name)  # the name goes into the cache file's name
     target = cache_path(spec.name, str(FORMAT_VERSION), spec.sha256(), RUNTIME_SHA256, generator_sha256())
     private_cache_dir()
     if os.path.exists(target):

@@ -218,3 +218,21 @@ def test_build_replaces_generated_files_even_when_edited_by_hand(project):
         Path(first.output).write_text(edited)
         [again] = ikgen.build([str(robot)], out_dir=str(project / "generated"))
         assert again.changed and Path(first.output).read_text() == original
+
+
+@pytest.mark.parametrize("name", ['"utils\\n"', '"a/b"', '"__init__"', '"x.y"'])
+def test_a_robot_name_cannot_escape_or_corrupt_the_output_folder(project, name, monkeypatch):
+    """Whichever layer refuses it (the reader or the writer), a name that is not a plain module
+    name writes nothing, in the output folder or the cache."""
+    monkeypatch.setenv("IKGEN_CACHE_DIR", str(project / "cache"))
+    text = (project / "robots" / "planar2r.yaml").read_text().replace("name: planar2r", f"name: {name}")
+    (project / "robots" / "odd.yaml").write_text(text)
+    before = snapshot(project / "generated")
+    with pytest.raises(ikgen.IkgenError) as caught:
+        ikgen.build([str(project / "robots" / "odd.yaml")], out_dir=str(project / "generated"))
+    assert "\n" not in str(caught.value)
+    with pytest.raises(ikgen.IkgenError):
+        api.cached_module(str(project / "robots" / "odd.yaml"))
+    assert snapshot(project / "generated") == before
+    assert set(os.listdir(project)) <= {"cache", "generated", "robots"}
+    assert not list((project / "cache").glob("*.py"))

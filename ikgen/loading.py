@@ -92,17 +92,32 @@ def module_name(path) -> str:
     return "ikgen_generated_" + hashlib.sha256(path.encode()).hexdigest()[:12] + "_" + stem
 
 
+MAX_GENERATED_BYTES = 16 << 20  # far above any generated module (64 joints); a bound on what is read
+
+
 def read_text(path) -> str:
-    """The text of a generated file (universal newlines); IkgenError when it cannot be read,
-    StaleGeneratedError when it is not UTF-8."""
+    """The text of a generated file (universal newlines); IkgenError when it cannot be read or
+    is not a regular file (a FIFO or device is refused without blocking or reading it) or is too
+    large, StaleGeneratedError when it is not UTF-8."""
     try:
-        with open(path, encoding="utf-8") as fh:
-            return fh.read()
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as exc:
+        raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
+    with open(fd, "rb") as fh:
+        try:
+            if not stat.S_ISREG(os.fstat(fd).st_mode):
+                raise IkgenError(f"{path}: not a regular file; a generated module is one (delete it and run: "
+                                 "ikgen build)")
+            data = fh.read(MAX_GENERATED_BYTES + 1)
+        except OSError as exc:
+            raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
+    if len(data) > MAX_GENERATED_BYTES:
+        raise IkgenError(f"{path}: larger than {MAX_GENERATED_BYTES >> 20} MB, so not a generated module")
+    try:
+        return data.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")
     except UnicodeDecodeError:
         raise StaleGeneratedError(f"{path}: was edited by hand (not UTF-8 text); regenerate it with ikgen build") \
             from None
-    except OSError as exc:
-        raise IkgenError(f"{path}: cannot read: {exc.strerror}") from None
 
 
 def read_generated(path) -> tuple[str, Header]:

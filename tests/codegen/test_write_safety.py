@@ -236,3 +236,16 @@ def test_a_robot_name_cannot_escape_or_corrupt_the_output_folder(project, name, 
     assert snapshot(project / "generated") == before
     assert set(os.listdir(project)) <= {"cache", "generated", "robots"}
     assert not list((project / "cache").glob("*.py"))
+
+
+def test_a_fifo_in_place_of_a_generated_module_is_refused_without_blocking(project):
+    fifo = project / "generated" / "planar2r.py"
+    fifo.unlink()
+    os.mkfifo(fifo)
+    with pytest.raises(ikgen.IkgenError, match="not a regular file") as caught:
+        ikgen.load(str(fifo))
+    assert "\n" not in str(caught.value)
+    proc = run_cli("check", "robots/planar2r.yaml", cwd=project, timeout=60)
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "not a regular file" in proc.stderr
+    with pytest.raises(CodegenError, match="not a regular file"):
+        ikgen.build([str(project / "robots" / "planar2r.yaml")], out_dir=str(project / "generated"))

@@ -1,6 +1,10 @@
 """Finding and importing generated modules: the cache folder, module names, reading a generated
 file and importing it by path. No sympy and no numba here: both the JIT path (``ikgen.load``) and
-the compiled twin (``ikgen.runtime.twin``) start from these."""
+the compiled twin (``ikgen.runtime.twin``) start from these.
+
+What the cache holds is imported (Python code, numba's pickles, twin extensions), so nothing in
+it is trusted unless it belongs to this user and no one else can write it (``check_private``);
+folders ikgen creates there get that mode whatever the umask (``private_cache_dir``)."""
 from __future__ import annotations
 
 import hashlib

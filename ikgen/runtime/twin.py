@@ -12,7 +12,9 @@ and the extension.
 
 A twin lives in ``<cache>/compiled/<name>_<key>/`` with a ``meta.json`` of the module's
 constants. The key hashes the generated file, the ikgen runtime and the Python ABI, so a rebuilt
-robot (another link length) or another ikgen gets a new twin, never a stale one. ``ik_batch``
+robot (another link length) or another ikgen gets a new twin, never a stale one. The folders,
+meta.json and the extension must belong to this user with no write access for others, and
+meta.json must hold every constant with its type, or the twin is refused in one line. ``ik_batch``
 (numba's parallel code, which pycc cannot compile) and any attribute the twin does not carry are
 taken from the generated module itself, imported with numba on first use.
 

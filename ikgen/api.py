@@ -145,6 +145,8 @@ def load(path, base=None, tip=None, compiled=False):
     the cache first if it is not there (once, in a child process); a process that loads it does
     not import numba."""
     path = os.fspath(path)
+    if path.endswith(".py") and os.path.dirname(os.path.abspath(path)) == os.path.abspath(cache_dir()):
+        check_cache_entry(path)  # a cache entry named by its path is trusted no more than one found by key
     if compiled:
         if not isinstance(compiled, bool):
             raise IkgenError(f"compiled: expected True or False, found {compiled!r}")

@@ -169,3 +169,10 @@ def test_the_cli_refuses_a_cache_others_can_write_in_one_line_exit_2(cache):
     assert proc.returncode == 2 and proc.stdout == "", proc.stdout + proc.stderr
     assert proc.stderr == f"ikgen: error: {cache}: can be written by other users, so ikgen imports nothing from " \
                           f"it; run: chmod go-w {cache}\n"
+
+
+def test_a_cache_entry_loaded_by_its_path_is_checked_too(cache):
+    entry = Path(api.cached_module(PLANAR))
+    entry.chmod(0o666)
+    with pytest.raises(IkgenError, match="chmod go-w"):
+        ikgen.load(str(entry))

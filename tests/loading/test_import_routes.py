@@ -13,8 +13,12 @@ PROBE = """
 import json, sys
 {load}
 q = robot.ik([1.0, 1.0], q0=[0.3, 0.4])
+batch = robot.ik_batch([[1.0, 1.0], [0.5, 1.2]], q0=[0.3, 0.4]) if {batch} else None
 print(json.dumps({{"name": robot.module.__name__, "fk": robot.fk([0.1, 0.2]).tolist(), "converged": q.converged,
-                  "reached": robot.fk(q.q).tolist(), "modules": [m for m in sys.modules if m.endswith("planar2r")]}}))
+                  "reached": robot.fk(q.q).tolist(), "modules": [m for m in sys.modules if m.endswith("planar2r")],
+                  "batch": None if batch is None else robot.fk(batch.q[1]).tolist(),
+                  "hits": sum(robot.module.solve_into.stats.cache_hits.values())
+                          + sum(robot.module.solve_batch_into.stats.cache_hits.values())}}))
 """
 ROUTES = {
     # cwd: the project; the module is generated.planar2r
@@ -24,28 +28,45 @@ ROUTES = {
 }
 
 
-def _run(project, route):
+def _run(project, route, batch=False):
     where, load = ROUTES[route]
     module = str(project / "generated" / "planar2r.py")
-    proc = run_python(PROBE.format(load=load.format(module=module)), cwd=project / where if where != "project"
+    proc = run_python(PROBE.format(load=load.format(module=module), batch=batch), cwd=project / where if where != "project"
                       else project, env={"NUMBA_CACHE_DIR": ""})
     assert proc.returncode == 0, f"{route}: {proc.stderr.strip().splitlines()[-1:]}"
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("first,second", [("package", "load by path"), ("load by path", "package")])
-def test_each_import_route_works_after_the_other_in_fresh_processes(tmp_path, first, second):
+def _project(tmp_path):
     project = tmp_path / "project"
     (project / "elsewhere").mkdir(parents=True)
     (project / "generated").mkdir()
     for name in ("__init__.py", "planar2r.py"):
         shutil.copy(GENERATED / name, project / "generated" / name)
+    return project
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("first,second", [("package", "load by path"), ("load by path", "package")])
+def test_each_import_route_works_after_the_other_in_fresh_processes(tmp_path, first, second):
+    project = _project(tmp_path)
     names = set()
-    for route in (first, second, first):
+    for run, route in enumerate((first, second, first)):
         answer = _run(project, route)
+        assert run < 2 or answer["hits"] >= 1, route  # the route's own cache entries were loaded
         names.add(answer["name"])
         assert answer["modules"] == [answer["name"]], route  # no other copy of the module was imported
         assert answer["fk"] == pytest.approx([1.95034065, 0.39535362], abs=1e-8), route
         assert answer["converged"] and answer["reached"] == pytest.approx([1.0, 1.0], abs=1e-9), route
     assert "generated.planar2r" in names and len(names) == 2
+
+
+@pytest.mark.slow
+def test_the_parallel_batch_kernel_loads_its_cache_under_each_route(tmp_path):
+    """The batch kernel needs a Python environment, whose pickle names the module: each route's
+    processes load their own entries (second run of each route) and the other's never breaks them."""
+    project = _project(tmp_path)
+    for run, route in enumerate(("load by path", "package", "load by path", "package")):
+        answer = _run(project, route, batch=True)
+        assert answer["batch"] == pytest.approx([0.5, 1.2], abs=1e-9), route
+        assert run < 2 or answer["hits"] >= 2, route

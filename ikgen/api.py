@@ -4,9 +4,10 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from ikgen.errors import DescriptionError, IkgenError, StaleGeneratedError
+from ikgen.errors import CodegenError, DescriptionError, IkgenError, StaleGeneratedError
 from ikgen.generated_format import FORMAT_VERSION, FormatError, verify
-from ikgen.loading import cache_dir, cache_path, import_generated, read_generated, read_text  # noqa: F401
+from ikgen.loading import (cache_dir, cache_path, check_cache_entry, import_generated, private_cache_dir,  # noqa: F401
+                           read_generated, read_text)
 
 ROBOT_SUFFIXES = (".yaml", ".yml", ".urdf")
 
@@ -40,6 +41,16 @@ def render(path, out_dir="generated", base=None, tip=None, stage=None):
     return spec, render_module(spec, model, _source_label(path, out_dir))
 
 
+def module_file(folder, name) -> str:
+    """``folder/<name>.py``; CodegenError when ``name`` could not be a module of its own there
+    (not an identifier, e.g. holding a newline or a path separator, or a dunder name such as
+    __init__), whatever the robot file's reader let through."""
+    if not (isinstance(name, str) and name.isidentifier() and not name.startswith("__")):
+        raise CodegenError(f"robot name {name!r}: cannot name a generated module (a Python identifier not starting "
+                           "with __ is needed); rename the robot")
+    return os.path.join(folder, f"{name}.py")
+
+
 @dataclass
 class BuildResult:
     source: str
@@ -49,8 +60,9 @@ class BuildResult:
 
 def build(paths, out_dir="generated", base=None, tip=None, progress=None):
     """Generate ``out_dir/<name>.py`` for each robot file. All files are parsed and rendered
-    before anything is written, so a bad file leaves every generated file as it was."""
-    from ikgen.codegen.write import write_if_changed
+    before anything is written, so a bad file leaves every generated file as it was; a file in
+    the way that ikgen did not generate is refused (CodegenError), never overwritten."""
+    from ikgen.codegen.write import check_replaceable, write_if_changed
 
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]
@@ -64,7 +76,9 @@ def build(paths, out_dir="generated", base=None, tip=None, progress=None):
             raise DescriptionError(os.fspath(path), "name", f"'{spec.name}' is also the name of {names[spec.name]}; "
                                    "generated modules are named after the robot, so names must differ")
         names[spec.name] = os.fspath(path)
-        rendered.append((os.fspath(path), os.path.join(out_dir, f"{spec.name}.py"), text))
+        rendered.append((os.fspath(path), module_file(out_dir, spec.name), text))
+    for _, out, _ in rendered:  # before anything is written: a refused file leaves every file as it was
+        check_replaceable(out)
     return [BuildResult(src, out, write_if_changed(out, text)) for src, out, text in rendered]
 
 
@@ -131,6 +145,8 @@ def load(path, base=None, tip=None, compiled=False):
     the cache first if it is not there (once, in a child process); a process that loads it does
     not import numba."""
     path = os.fspath(path)
+    if path.endswith(".py") and os.path.dirname(os.path.abspath(path)) == os.path.abspath(cache_dir()):
+        check_cache_entry(path)  # a cache entry named by its path is trusted no more than one found by key
     if compiled:
         if not isinstance(compiled, bool):
             raise IkgenError(f"compiled: expected True or False, found {compiled!r}")
@@ -144,21 +160,28 @@ def load(path, base=None, tip=None, compiled=False):
 
 def cached_module(path, base=None, tip=None):
     """The path of a robot file's generated module in the content-addressed cache (what
-    ``load`` imports), generating it first when it is missing or damaged."""
+    ``load`` imports), generating it first when it is missing, damaged or of another spec or
+    runtime; IkgenError when the cache folder, the module or its cache files belong to another
+    user or others can write them."""
     from ikgen.code_hash import generator_sha256
     from ikgen.codegen.write import write_if_changed
     from ikgen.runtime import RUNTIME_SHA256
 
     spec = read_spec(path, base=base, tip=tip)
+    module_file(cache_dir(), spec.name)  # the name goes into the cache file's name
     target = cache_path(spec.name, str(FORMAT_VERSION), spec.sha256(), RUNTIME_SHA256, generator_sha256())
+    private_cache_dir()
     if os.path.exists(target):
+        check_cache_entry(target)  # what others can write is refused, even when it looks intact
         try:
-            read_generated(target)
-            return target
+            header = read_generated(target)[1]
+            if header.source_sha256 == spec.sha256() and header.runtime_sha256 == RUNTIME_SHA256:
+                return target
         except StaleGeneratedError:
             pass  # a damaged cache entry: regenerate it below
     from ikgen.codegen.render import render_module
     from ikgen.symbolic.model import build_model
 
     write_if_changed(target, render_module(spec, build_model(spec), os.path.basename(path)))
+    check_cache_entry(target)
     return target

@@ -91,7 +91,7 @@ def _seed(module, target, q0):
     return found, q, work
 
 
-@pytest.mark.parametrize("module", UR5S, ids=lambda m: m.NAME)
+@pytest.mark.parametrize("module", [ur5, pytest.param(ur5_urdf, marks=pytest.mark.slow)], ids=lambda m: m.NAME)
 def test_every_closed_form_answer_reaches_the_pose_and_the_start_is_the_nearest(module, rng):
     robot = module.robot
     counts = set()
@@ -136,6 +136,7 @@ def test_from_a_true_answer_the_closed_form_returns_it(rng):
         assert found and np.abs(q - q_true).max() < 1e-7
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("module", UR5S, ids=lambda m: m.NAME)
 def test_ik_confirms_the_closed_form_without_iterating_and_can_do_without_it(module, rng):
     robot = module.robot

@@ -86,6 +86,7 @@ def test_ranking_matches_an_independent_numpy_distance(name, rng):
         assert np.all(np.isnan(untouched))
 
 
+@pytest.mark.slow
 def test_a_far_start_is_replaced_by_the_nearest_table_row(rng):
     """With a q0 whose pose is far from the target, the first iterate is the nearest table row."""
     module = _module("ur5_urdf")
@@ -104,6 +105,7 @@ def test_a_far_start_is_replaced_by_the_nearest_table_row(rng):
     assert replaced >= 5  # from a random q0 the table is nearer most of the time
 
 
+@pytest.mark.slow
 def test_a_warm_start_is_kept_and_newton_never_uses_the_table(rng):
     robot = _module("ur5_urdf").robot
     for _ in range(10):
@@ -118,6 +120,7 @@ def test_a_warm_start_is_kept_and_newton_never_uses_the_table(rng):
     assert np.array_equal(result.history[0], start)
 
 
+@pytest.mark.slow
 def test_the_table_makes_fewer_iterations_from_random_starts():
     """The reason the table exists, checked on iteration counts (deterministic, not on time)."""
     robot = _module("ur5_urdf").robot
@@ -139,6 +142,7 @@ def test_start_table_option_is_validated(planar2r):
         planar2r.ik([1.0, 1.0], start_table="yes")
 
 
+@pytest.mark.slow
 def test_ik_all_and_the_warm_pass_of_ik_path_start_where_told(rng):
     """ik_all explores from its own random starts (the table would send them all to one row);
     ik_path's first try from the previous answer keeps the branch."""

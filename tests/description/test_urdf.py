@@ -191,6 +191,7 @@ def test_urdf_and_dh_ur5_agree_up_to_constant_frames(ur5_urdf, ur5_dh):
         assert np.allclose(ur5_urdf.fk(q), B @ ur5_dh.fk(q) @ E, atol=1e-9)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["ur5_urdf", "panda_urdf"])
 def test_ik_round_trip_reaches_the_pose(name, request):
     robot = request.getfixturevalue(name)
@@ -256,6 +257,7 @@ def _chain_urdf(joints, branch):
     return "\n".join(lines)
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
 @given(random_chains())
 def test_random_urdf_chains_build_to_fk_equal_to_numpy_reference(case):

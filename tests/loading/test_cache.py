@@ -6,12 +6,15 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from tests.helpers import ARM_YAML, ROOT
 
 
 PROBE = """
 import json, sys
 import numpy as np
+import pytest
 sys.path.insert(0, {root!r})
 from ikgen.api import import_generated
 robot = import_generated({module!r}).robot
@@ -28,6 +31,7 @@ def _probe(project, env):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 def test_rebuilt_robot_is_picked_up_by_a_new_process(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     (tmp_path / "robots").mkdir()

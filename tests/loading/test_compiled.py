@@ -11,6 +11,9 @@ import numpy as np
 import pytest
 from tests.helpers import ARM_YAML, GENERATED, ROOT, run_cli
 
+# every test here compiles a C extension (numba.pycc) or starts a fresh process that compiles
+pytestmark = pytest.mark.slow
+
 import ikgen
 from ikgen.runtime.twin import load_twin, twin_dir
 from ikgen.errors import SolverInputError, StaleGeneratedError

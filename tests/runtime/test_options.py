@@ -141,6 +141,7 @@ def test_keywords_override_the_options_object(ur5):
     assert kept.history is not None and kept.history.shape[1] == 6 and same(kept, ur5.ik(target, q0, options=base))
 
 
+@pytest.mark.slow
 def test_every_solve_method_takes_options(planar2r, ur5):
     options = IKOptions(tol=1e-9, seed=2, max_iter=200)
     targets = np.array([t for t, _ in problems(ur5, 4)])

@@ -8,11 +8,14 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from tests.helpers import ROOT
 
 SCRIPT = r'''
 import math, os, sys, tempfile
 import numpy as np
+import pytest
 from hypothesis import given, settings, HealthCheck
 from hypothesis import strategies as st
 from ikgen import api
@@ -61,6 +64,7 @@ print("ok", count[0])
 '''
 
 
+@pytest.mark.slow
 def test_ik_round_trips_on_random_dh_chains_reach_the_pose():
     env = dict(os.environ, NUMBA_DISABLE_JIT="1", PYTHONPATH=str(ROOT))
     proc = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,

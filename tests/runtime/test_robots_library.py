@@ -272,6 +272,7 @@ def dh_chains(draw):
     return doc
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(doc=dh_chains(), seed=st.integers(0, 2**31 - 1))
 def test_random_dh_chain_generated_fk_matches_numpy(doc, seed):
@@ -309,7 +310,12 @@ def check_answer(robot, target, q):
     return inside and pos < TOL and rot < TOL, pos, rot
 
 
-@pytest.mark.parametrize("path", ROBOT_FILES, ids=_ids(ROBOT_FILES))
+# the fast subset keeps the robots whose solvers its other tests compile anyway
+FAST_ROBOTS = ("planar2r", "ur5")
+
+
+@pytest.mark.parametrize("path", [pytest.param(p, marks=() if p.stem in FAST_ROBOTS else pytest.mark.slow)
+                                  for p in ROBOT_FILES], ids=_ids(ROBOT_FILES))
 def test_ik_round_trips(path):
     robot = _robot(path)
     rng = np.random.default_rng(6)

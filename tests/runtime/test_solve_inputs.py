@@ -314,6 +314,7 @@ def scaled_robots(tmp_path_factory):
     return ikgen.load(str(folder / "tiny2r.yaml")), ikgen.load(str(folder / "huge3r.yaml"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["newton", "dls"])
 def test_very_small_robot(scaled_robots, method):
     tiny, _ = scaled_robots
@@ -331,6 +332,7 @@ def test_very_small_robot(scaled_robots, method):
     assert not far.converged and far.error > 0.007
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["newton", "dls"])
 def test_very_large_robot(scaled_robots, method):
     _, huge = scaled_robots
@@ -365,6 +367,7 @@ def test_residuals_propagate_nan():
     assert pos == 0.0 and math.isnan(rot) and math.isnan(measure)
 
 
+@pytest.mark.slow
 def test_nan_fk_is_not_converged(tmp_path):
     # a legal robot whose FK is NaN for a < 0 (sqrt of a negative joint value)
     (tmp_path / "sqrt1.yaml").write_text("name: sqrt1\njoints: [a]\nfk: {x: sqrt(a)}\n")

@@ -31,6 +31,7 @@ def test_quaternion_orders_and_rpy_describe_the_same_pose(ur5, rng):
     assert np.allclose(pose(T[:3, 3], rpy=[roll, pitch, yaw]), T, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_full_pose_ik_on_every_chain_robot_reaches_the_pose_within_limits():
     """A looser floor than the benchmark's 99.9 % on a small fixed sample, so CI stays fast."""
     for path in robot_files(ROBOTS):
@@ -70,6 +71,7 @@ def test_five_dof_mask_ignores_rotation_about_the_tool_axis(ur5, rng):
     assert np.linalg.norm(F[:3, 2] - target[:3, 2]) < 1e-9  # the tool axis points where asked
 
 
+@pytest.mark.slow
 def test_restarts_are_reproducible_with_a_seed_and_reported(rng):
     panda = ikgen.load(os.path.join(ROBOTS, "panda.yaml"))
     runs = []
@@ -90,6 +92,7 @@ def test_time_budget_stops_the_restarts(ur5, rng):
     assert result.status == "timeout" and not result.converged and np.all(np.isfinite(result.q))
 
 
+@pytest.mark.slow
 def test_batch_answers_reach_their_poses_and_do_not_depend_on_threads(ur5, rng):
     qs = [ur5.random_q(rng) for _ in range(64)]
     targets = np.array([ur5.fk(q) for q in qs])
@@ -170,6 +173,7 @@ def test_cli_solves_a_full_pose_given_as_quaternion(ur5, rng):
     assert len(json.loads(proc.stdout)["solutions"]) == 2
 
 
+@pytest.mark.slow
 def test_batch_with_progress_runs_in_chunks_and_gives_the_same_answers(ur5, rng):
     # ur5: the robot whose parallel batch kernel the other batch tests compile already
     targets = np.array([ur5.fk(ur5.random_q(rng)) for _ in range(5000)])

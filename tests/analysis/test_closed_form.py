@@ -158,6 +158,7 @@ def test_ik_confirms_the_closed_form_without_iterating_and_can_do_without_it(mod
     assert batch.converged.all() and (batch.iterations == 0).all()
 
 
+@pytest.mark.slow
 def test_a_masked_target_and_hard_poses_still_solve(rng):
     robot = ur5_urdf.robot
     # position only: the closed form needs the full pose, the numeric loop solves it

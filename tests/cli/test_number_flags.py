@@ -34,6 +34,7 @@ def test_a_bad_number_flag_in_a_real_process(flag, value, expected):
     assert proc.stderr.splitlines() == ["ikgen: error: " + expected]
 
 
+@pytest.mark.slow
 def test_a_negative_seed_solves_in_a_real_process(planar2r):
     proc = ikgen_process("solve", "generated/planar2r.py", "--target", "1", "1", "--seed", "-1", "--json")
     assert proc.returncode == 0, proc.stderr

@@ -19,7 +19,7 @@ def solve(capsys, monkeypatch, *args):
 
 
 def test_expressions_give_the_same_answer_as_their_values(capsys, monkeypatch, planar2r):
-    code, out, err = solve(capsys, monkeypatch, "robots/planar2r.yaml", "--target", "1", "1", "--guess", "pi/3",
+    code, out, err = solve(capsys, monkeypatch, "generated/planar2r.py", "--target", "1", "1", "--guess", "pi/3",
                            "pi/3", "--method", "newton", "--json")
     assert code == 0, err
     expected = planar2r.ik([1.0, 1.0], q0=[math.pi / 3, math.pi / 3], method="newton")
@@ -37,7 +37,7 @@ def test_a_negative_expression_is_a_value_not_an_option(capsys, monkeypatch, pla
 def test_pose_flags_take_expressions(capsys, monkeypatch, ur5):
     from ikgen.runtime.targets import pose
 
-    code, out, err = solve(capsys, monkeypatch, "robots/ur5.yaml", "--target", "0.3", "0.2", "0.4",
+    code, out, err = solve(capsys, monkeypatch, "generated/ur5.py", "--target", "0.3", "0.2", "0.4",
                            "--rpy", "0", "pi/2", "-pi/4", "--json")
     assert code == 0, err
     expected = ur5.ik(pose([0.3, 0.2, 0.4], rpy=[0, math.pi / 2, -math.pi / 4]))

@@ -79,6 +79,7 @@ def cli_runs(tmp_path_factory):
         return {p: r for p, *r in pool.map(one, CASES)}
 
 
+@pytest.mark.slow  # ~100 fresh processes; read_spec gives each message in-process in the fast subset
 @pytest.mark.parametrize("path", CASES, ids=lambda p: p.stem)
 def test_cli_build_gives_one_line_and_writes_nothing(path, cli_runs):
     rel, out, proc = cli_runs[path]

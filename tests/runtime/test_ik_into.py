@@ -33,7 +33,7 @@ def _same(a, b):
     assert float(a.orientation_error).hex() == float(b.orientation_error).hex()
 
 
-@pytest.mark.parametrize("name", ["planar2r", "ur5"])
+@pytest.mark.parametrize("name", ["planar2r", pytest.param("ur5", marks=pytest.mark.slow)])
 def test_ik_into_and_solver_answer_what_ik_answers_bit_for_bit(name, request, rng):
     robot = request.getfixturevalue(name)
     solver = robot.solver(QUICK)
@@ -147,7 +147,7 @@ def test_planar_bad_target_messages_match_ik(planar2r):
         assert str(info.value) == str(reference.value)
 
 
-@pytest.mark.parametrize("name", ["planar2r", "ur5"])
+@pytest.mark.parametrize("name", ["planar2r", pytest.param("ur5", marks=pytest.mark.slow)])
 def test_fk_into_and_jacobian_into_write_what_fk_and_jacobian_return(name, request, rng):
     robot = request.getfixturevalue(name)
     T = np.empty(robot.fk(robot.default_q0).shape)

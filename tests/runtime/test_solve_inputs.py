@@ -214,7 +214,9 @@ BAD_CLI = [
 ]
 
 
-@pytest.mark.parametrize("args,expected", BAD_CLI, ids=[str(i) for i in range(len(BAD_CLI))])
+@pytest.mark.parametrize("args,expected", [pytest.param(*case, marks=pytest.mark.slow if "robots/ur5.yaml" in case[0]
+                                                   else ()) for case in BAD_CLI],
+                         ids=[str(i) for i in range(len(BAD_CLI))])
 def test_bad_cli_solve_in_process(args, expected, capsys, monkeypatch):
     """cli.main in this process (the robots are already compiled): exit 2 and one line."""
     monkeypatch.chdir(ROOT)

@@ -156,7 +156,7 @@ def test_ik_all_finds_the_eight_ur5_configurations(ur5, rng):
 def test_cli_solves_a_full_pose_given_as_quaternion(ur5, rng):
     T = ur5.fk(ur5.random_q(rng))
     qx, qy, qz, qw = matrix_to_quat(T[:3, :3])
-    proc = run_cli("solve", "robots/ur5.yaml", "--target", *(repr(float(v)) for v in T[:3, 3]), "--quat",
+    proc = run_cli("solve", "generated/ur5.py", "--target", *(repr(float(v)) for v in T[:3, 3]), "--quat",
                    *(repr(float(v)) for v in (qx, qy, qz, qw)), "--json")
     assert proc.returncode == 0, proc.stderr
     q = np.array(json.loads(proc.stdout)["q"])
@@ -192,6 +192,7 @@ def test_ik_all_with_a_position_only_target_leaves_orientation_free(ur5, rng):
         assert np.linalg.norm(ur5.fk(s.q)[:3, 3] - p) < 1e-9
 
 
+@pytest.mark.slow
 def test_ik_calls_the_compiled_entry_point_after_its_first_solve_and_still_takes_any_array():
     """After the first solve the facade skips numba's dispatcher; inputs of other types, layouts
     or flags still take the validating path (converted) and give the same answer."""

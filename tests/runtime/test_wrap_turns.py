@@ -45,6 +45,7 @@ def test_project_moves_a_turning_joint_a_turn_back_and_clamps_the_rest():
     assert np.allclose(q, [2 * math.pi, -math.pi, 1.0, 2 * math.pi])
 
 
+@pytest.mark.slow
 def test_a_solution_a_turn_past_the_limit_is_reached_without_a_restart():
     """q0 sits just inside joint 0's upper limit 2 pi and the nearest solution is just outside it;
     clamped, the start stalls at the limit and restarts; wrapped, the first start converges a turn

@@ -91,7 +91,8 @@ def _seed(module, target, q0):
     return found, q, work
 
 
-@pytest.mark.parametrize("module", [ur5, pytest.param(ur5_urdf, marks=pytest.mark.slow)], ids=lambda m: m.NAME)
+@pytest.mark.parametrize("module", UR5S, ids=lambda m: m.NAME)
+@pytest.mark.slow
 def test_every_closed_form_answer_reaches_the_pose_and_the_start_is_the_nearest(module, rng):
     robot = module.robot
     counts = set()

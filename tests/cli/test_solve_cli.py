@@ -27,7 +27,7 @@ def test_expressions_give_the_same_answer_as_their_values(capsys, monkeypatch, p
 
 
 def test_a_negative_expression_is_a_value_not_an_option(capsys, monkeypatch, planar2r):
-    code, out, err = solve(capsys, monkeypatch, "robots/planar2r.yaml", "--target", "-1e-3", "sqrt(2)",
+    code, out, err = solve(capsys, monkeypatch, "generated/planar2r.py", "--target", "-1e-3", "sqrt(2)",
                            "--guess", "-pi/3", "(pi/2)", "--json")
     assert code == 0, err
     expected = planar2r.ik([-1e-3, math.sqrt(2)], q0=[-math.pi / 3, math.pi / 2])

@@ -310,8 +310,8 @@ def check_answer(robot, target, q):
     return inside and pos < TOL and rot < TOL, pos, rot
 
 
-# the fast subset keeps the robots whose solvers its other tests compile anyway
-FAST_ROBOTS = ("planar2r", "ur5")
+# the fast subset keeps the one robot whose solver it compiles anyway
+FAST_ROBOTS = ("planar2r",)
 
 
 @pytest.mark.parametrize("path", [pytest.param(p, marks=() if p.stem in FAST_ROBOTS else pytest.mark.slow)

@@ -35,6 +35,7 @@ def test_examples_are_short():
         assert len(path.read_text(encoding="utf-8").splitlines()) < 60, path.name
 
 
+@pytest.mark.slow  # a fresh process compiles the lecture's arm from the robot file (the cache route)
 def test_lecture_newton_prints_every_iterate_and_the_elbow_solution():
     out = assert_ran(run_example("lecture_newton"))
     assert "status: converged after 5 iterations" in out

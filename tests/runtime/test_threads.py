@@ -65,7 +65,7 @@ def _calls(robot, rng, count):
     return calls
 
 
-@pytest.mark.parametrize("name", ["planar2r", "ur5"])
+@pytest.mark.parametrize("name", ["planar2r", pytest.param("ur5", marks=pytest.mark.slow)])
 def test_one_robot_called_from_eight_threads_answers_as_serial_calls(name, request):
     robot = request.getfixturevalue(name)
     rng = np.random.default_rng(11)

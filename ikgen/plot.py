@@ -89,6 +89,10 @@ def _metadata(suffix):
 
 # -- geometry ---------------------------------------------------------------------------------------
 def _points(robot, q):
+    if robot.module.POINTS_SHAPE[0] == 0:  # an FK-expression robot whose file names no points
+        raise IkgenError(f"robot '{robot.name}' ({robot.source}): has no points to draw; add a points: "
+                         "section to its robot file (point name: [x, y] or [x, y, z] expressions of the "
+                         "joints, from the base to the tool)")
     pts = np.asarray(robot.points(q), dtype=float)
     if pts.ndim != 2 or pts.shape[1] not in (2, 3):
         raise IkgenError(f"robot '{robot.name}': points have shape {pts.shape}; plots need (k, 2) or (k, 3)")

@@ -16,6 +16,7 @@ import ikgen  # noqa: E402
 from ikgen import plot  # noqa: E402
 from ikgen.cli import main  # noqa: E402
 from ikgen.progress import Progress  # noqa: E402
+from tests.helpers import assert_one_line_error, run_cli  # noqa: E402
 
 TARGET = [1.0, 1.0]
 Q0 = [math.pi / 3, math.pi / 3]
@@ -315,3 +316,22 @@ def test_build_reports_progress_per_file(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(sys, "stderr", tty2)
     assert main(["build", "robots/planar2r.yaml", "robots/ur5.yaml", "--out", str(tmp_path), "--quiet"]) == 0
     assert tty2.getvalue() == ""
+
+
+NO_POINTS_YAML = """name: nopoints
+joints: [a, b]
+fk:
+  x: cos(a) + cos(a + b)
+  y: sin(a) + sin(a + b)
+"""
+
+
+@pytest.mark.parametrize("command", [["plot", "--q", "0.1", "0.2", "--out", "arm.png"],
+                                     ["workspace", "--out", "ws.png", "--samples", "10"],
+                                     ["solve", "--target", "1", "1", "--plot", "solve.png"]])
+def test_a_robot_without_points_says_what_is_missing(tmp_path, command):
+    (tmp_path / "nopoints.yaml").write_text(NO_POINTS_YAML)
+    proc = run_cli(command[0], "nopoints.yaml", *command[1:], cwd=tmp_path)
+    line = assert_one_line_error(proc)
+    assert "has no points to draw; add a points: section" in line
+    assert not list(tmp_path.glob("*.png"))

@@ -47,26 +47,19 @@ def _project(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("first,second", [("package", "load by path"), ("load by path", "package")])
-def test_each_import_route_works_after_the_other_in_fresh_processes(tmp_path, first, second):
+def test_each_import_route_works_after_the_other_in_fresh_processes(tmp_path):
+    """Path, package, path, package in one project: the package route runs after the path route's
+    cache entries exist and the path route after the package route's, each solving, answering fk
+    and running the parallel batch kernel (whose Python environment's pickle names the module); the
+    third and fourth runs load their route's own entries."""
     project = _project(tmp_path)
     names = set()
-    for run, route in enumerate((first, second, first)):
-        answer = _run(project, route)
-        assert run < 2 or answer["hits"] >= 1, route  # the route's own cache entries were loaded
+    for run, route in enumerate(("load by path", "package", "load by path", "package")):
+        answer = _run(project, route, batch=True)
         names.add(answer["name"])
         assert answer["modules"] == [answer["name"]], route  # no other copy of the module was imported
         assert answer["fk"] == pytest.approx([1.95034065, 0.39535362], abs=1e-8), route
         assert answer["converged"] and answer["reached"] == pytest.approx([1.0, 1.0], abs=1e-9), route
-    assert "generated.planar2r" in names and len(names) == 2
-
-
-@pytest.mark.slow
-def test_the_parallel_batch_kernel_loads_its_cache_under_each_route(tmp_path):
-    """The batch kernel needs a Python environment, whose pickle names the module: each route's
-    processes load their own entries (second run of each route) and the other's never breaks them."""
-    project = _project(tmp_path)
-    for run, route in enumerate(("load by path", "package", "load by path", "package")):
-        answer = _run(project, route, batch=True)
         assert answer["batch"] == pytest.approx([0.5, 1.2], abs=1e-9), route
-        assert run < 2 or answer["hits"] >= 2, route
+        assert run < 2 or answer["hits"] >= 2, route  # solve_into and solve_batch_into came from the cache
+    assert "generated.planar2r" in names and len(names) == 2

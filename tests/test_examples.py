@@ -46,12 +46,14 @@ def test_lecture_newton_prints_every_iterate_and_the_elbow_solution():
     assert abs(q1) < 1e-4 and abs(q2 - 1.5707963) < 1e-4  # (0, pi/2)
 
 
+@pytest.mark.slow  # a fresh process compiles the UR5's solver
 def test_ur5_full_pose_reaches_the_pose_by_fk():
     out = assert_ran(run_example("ur5_full_pose"))
     assert "status: converged" in out
     assert "pose reached: yes" in out
 
 
+@pytest.mark.slow  # a fresh process compiles the UR5's solver
 def test_control_loop_follows_the_circle_in_small_joint_steps():
     out = assert_ran(run_example("control_loop"))
     assert "0 not converged" in out
@@ -60,6 +62,7 @@ def test_control_loop_follows_the_circle_in_small_joint_steps():
     assert re.search(r"solve time: median \S+ us", out)
 
 
+@pytest.mark.slow  # a fresh process compiles the UR5's solver
 def test_control_loop_into_follows_the_circle_without_allocating_per_cycle():
     out = assert_ran(run_example("control_loop_into"))
     assert "0 not converged" in out

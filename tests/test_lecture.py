@@ -99,6 +99,7 @@ def test_newton_history_is_the_sequence_of_lecture_iterates(planar2r):
     assert errors[-1] < 10 * errors[-2] ** 2
 
 
+@pytest.mark.slow  # a fresh process compiles the arm from its robot file (the cache route)
 def test_cli_solves_the_lecture_example_as_json(planar2r):
     """The CLI takes the lecture's guess as written on the slide (pi/3) and gives the Python
     API's answer from q0 = (pi/3, pi/3), bit for bit."""

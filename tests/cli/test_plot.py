@@ -328,7 +328,8 @@ fk:
 
 @pytest.mark.parametrize("command", [["plot", "--q", "0.1", "0.2", "--out", "arm.png"],
                                      ["workspace", "--out", "ws.png", "--samples", "10"],
-                                     ["solve", "--target", "1", "1", "--plot", "solve.png"]])
+                                     pytest.param(["solve", "--target", "1", "1", "--plot", "solve.png"],
+                                                  marks=pytest.mark.slow)])  # solves (compiles) first
 def test_a_robot_without_points_says_what_is_missing(tmp_path, command):
     (tmp_path / "nopoints.yaml").write_text(NO_POINTS_YAML)
     proc = run_cli(command[0], "nopoints.yaml", *command[1:], cwd=tmp_path)

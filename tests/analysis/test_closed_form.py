@@ -129,6 +129,7 @@ def test_every_closed_form_answer_reaches_the_pose_and_the_start_is_the_nearest(
     assert 8 in counts and len(counts) > 1  # poses with all 8 answers and with fewer were met
 
 
+@pytest.mark.slow  # compiles the UR5's closed-form seed
 def test_from_a_true_answer_the_closed_form_returns_it(rng):
     robot = ur5_urdf.robot
     for _ in range(50):

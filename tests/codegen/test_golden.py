@@ -39,6 +39,7 @@ def _render_in_fresh_process(path, seed):
                           check=True).stdout
 
 
+@pytest.mark.slow  # renders in fresh processes
 def test_building_twice_gives_identical_bytes_whatever_the_hash_seed():
     for path in ("robots/planar2r.yaml", "robots/ur5.yaml"):
         first = _render_in_fresh_process(path, 1)

@@ -79,7 +79,7 @@ def chain_at_zero(spec, kernels):
     return axes, points, M, reach
 
 
-def _clean(values, digits=12):
+def clean_floats(values, digits=12):
     """Rounded (the generated text must not depend on a libm's last bits); no -0.0."""
     return [round(float(v), digits) + 0.0 for v in values]
 
@@ -96,4 +96,4 @@ def closed_form(spec, kernels):
     kind = classify(axes, points, [j.type for j in spec.joints], reach)
     if kind is None:
         return None, []
-    return kind, _clean(pack_geometry(kind, axes, points, M))
+    return kind, clean_floats(pack_geometry(kind, axes, points, M))

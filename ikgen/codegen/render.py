@@ -8,14 +8,16 @@ from __future__ import annotations
 import string
 
 from ikgen.analysis.closed_form import closed_form
+from ikgen.analysis.closed_form import clean_floats
 from ikgen.analysis.families import family_doc, family_method
+from ikgen.analysis.free_joint import free_joint_doc, free_joint_geometry, free_joint_table, plain_start_joint
 from ikgen.analysis.start_table import start_table
 from ikgen.codegen.kernel_source import jitted_source
 from ikgen.codegen.kernels import plan_kernels
 from ikgen.generated_format import FORMAT_VERSION, make_file
 from ikgen.runtime import RUNTIME_SHA256
 from ikgen.runtime.angles import TWO_PI
-from ikgen.runtime.layout import scratch_size
+from ikgen.runtime.layout import FREE_BUFFER, scratch_size
 from ikgen.symbolic.model import turn_periodic
 
 _MODULE = string.Template('''"""$docstring"""
@@ -27,7 +29,7 @@ import numpy as np
 
 from ikgen import runtime as _runtime
 from ikgen.runtime import all_solutions_core as _all_solutions
-from ikgen.runtime import family_solvers as _families
+from ikgen.runtime import family_solvers as _families$free_import
 from ikgen.runtime import codes as _codes
 from ikgen.runtime import lie as _lie
 from ikgen.runtime import loop as _loop
@@ -81,7 +83,7 @@ CLOSED_FORM_METHOD = $closed_form_method
 CLOSED_FORM_JOINTS = $closed_form_joints
 CLOSED_FORM_GEOMETRY = np.array($closed_form_geometry)  # family_geometry.pack_geometry's layout
 closed_form_seed = $closed_form_start  # the answer nearest q0 within the limits (the DLS start)
-closed_form_all = $closed_form_all  # every raw answer (runtime/family_solvers.py)
+closed_form_all = $closed_form_all  # every raw answer (runtime/family_solvers.py)$free_constants
 
 
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch
@@ -106,8 +108,8 @@ _HOLD, _HOLD_ALWAYS = np.bool_(HOLD_AT_LIMITS), np.bool_(True)
 # The shared loop (ikgen.runtime.loop.solve) with this robot's kernels and constants, jitted once and
 # cached with this module: _solve_core(lower, upper, continuous, hold, target, q0, params, iparams,
 # F, J, scratch, q_out, info, hist). solve_into, solve_batch_into and all_locked_into call it.
-_solve_core = _loop.bind(globals(), fk_jacobian, $residual, $rank, $closed_form_start, $dof, $task_dim, WRAPS,
-                         START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, CLOSED_FORM_GEOMETRY)
+_solve_core = _loop.bind(globals(), fk_jacobian, $residual, $rank, $loop_start, $dof, $task_dim, WRAPS,
+                         START_Q, _START_F_BY_COLUMN, START_ROT_WEIGHT, START_NEAR, $loop_geometry)
 
 
 # reassoc/contract let LLVM vectorise the loop's small dot products; no "no-NaN" assumptions,
@@ -252,7 +254,7 @@ def all_locked_into(target, q0, lower, upper, continuous, params, params_full, i
                                                         CLOSED_FORM_GEOMETRY),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, $task_dim, $dof),
         ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
-
+$free_entry
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).
 robot = _robot.Robot(sys.modules[__name__])
@@ -269,6 +271,55 @@ def _table(rows, width) -> str:
         return f"np.zeros((0, {width}))"
     return "np.array([\n" + ",\n".join("    " + _floats(row) for row in rows) + ",\n])"
 
+
+_FREE_CONSTANTS = string.Template("""
+
+# Free-joint closed form (analysis/free_joint.py, runtime/free_joint.py): with one of these joints
+# locked at a value v, the other six form a chain of the exact family named (its geometry packed at v
+# on each call); ik(locked={name: v}) starts from its answer nearest q0, ik_all(free={name: v})
+# returns its complete set. (joint, family, method):
+$rows
+FREE_JOINT_GEOMETRY = np.array($geometry)  # runtime/free_joint.py's layout""")
+
+_FREE_ENTRY = string.Template("""
+
+@numba.njit(cache=True)
+def all_free_into(target, q0, lower, upper, continuous, params, params_full, ip_each, ip_full, aparams, metric_w, ws,
+                  hist, raw_q, raw_exact, base, base_meta, q_out, meta, summary, free):
+    \"\"\"all_locked_into from the free-joint closed form's answers (runtime/free_joint.py: free_all; free:
+    float64[layout.FREE_BUFFER], free[0] the locked joint, free[1] its value, free[2] out: 1.0 when its
+    family holds there).\"\"\"
+    if not (_all_shapes_ok(target, q0, lower, upper, continuous, params, params_full, ip_each, ip_full, aparams,
+                           metric_w, ws, hist, raw_q, raw_exact, base, base_meta, q_out, meta, summary)
+            and free.shape[0] >= $free_buffer):
+        raise ValueError("all_free_into: an array has the wrong size for this robot (see the docstring)")
+    if not _lie.pose_target_ok(target):
+        summary[:8] = -1.0
+        return -1
+    return _all_solutions.all_solutions(
+        _solve_within, _free_joint.free_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
+                                               (FREE_JOINT_GEOMETRY, free)),
+        target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, $task_dim, $dof),
+        ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
+""")
+
+
+def _free_joint_parts(spec, kernels):
+    """The template's free-joint parts: empty for an arm without a lockable joint (its bytes are
+    then those of an arm the free-joint closed form does not know)."""
+    from ikgen.analysis.closed_form import chain_at_zero
+
+    chain = chain_at_zero(spec, kernels) if spec.task == "pose" and spec.dof == 7 else None
+    table = free_joint_table(spec, chain)
+    if not table:
+        return {"free_import": "", "free_constants": "", "free_entry": "", "loop_start": None,
+                "loop_geometry": "CLOSED_FORM_GEOMETRY"}, []
+    geometry = clean_floats(free_joint_geometry(spec, chain, table, plain_start_joint(table)))
+    rows = "FREE_JOINTS = (\n" + "".join(f"    {row!r},\n" for row in free_joint_doc(table)) + ")"
+    return {"free_import": "\nfrom ikgen.runtime import free_joint as _free_joint",
+            "free_constants": _FREE_CONSTANTS.substitute(rows=rows, geometry=_floats(geometry)),
+            "free_entry": _FREE_ENTRY.substitute(dof=spec.dof, task_dim=spec.task_dim, free_buffer=FREE_BUFFER),
+            "loop_start": "_free_joint.free_joint_seed", "loop_geometry": "FREE_JOINT_GEOMETRY"}, table
 
 
 _TURN = TWO_PI - 1e-9  # limits at least this far apart let a joint turn a full circle
@@ -293,7 +344,15 @@ def render_module(spec, model, source_label: str) -> str:
     fk_kernel = next(k for k in kernels if k.name == "fk")
     table_q, table_f, rot_weight, near = start_table(spec, fk_kernel)
     form, geometry = closed_form(spec, kernels)
+    free, free_table = _free_joint_parts(spec, kernels)
+    if free_table:
+        docstring += " Free-joint closed form: " + "; ".join(
+            f"{name} locked -> {kind}" for _, name, kind in free_table) + "."
+    closed_form_start = f"_families.{form}_seed" if form else "_families.no_seed"
+    if free["loop_start"] is None:
+        free["loop_start"] = closed_form_start
     body = _MODULE.substitute(
+        **free,
         docstring=docstring,
         format_version=FORMAT_VERSION,
         name=repr(spec.name),
@@ -340,7 +399,7 @@ def render_module(spec, model, source_label: str) -> str:
         closed_form_joints=repr(tuple(range(5, -1, -1)) if form and form.endswith("_mirrored")
                                 else tuple(range(spec.dof)) if form else ()),
         closed_form_geometry=_floats(geometry),
-        closed_form_start=f"_families.{form}_seed" if form else "_families.no_seed",
+        closed_form_start=closed_form_start,
         closed_form_all=f"_families.{form}_all" if form else "_families.no_all",
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",
         revolute=repr([j.type == "revolute" for j in joints]),

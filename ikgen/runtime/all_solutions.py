@@ -18,6 +18,7 @@ from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
 from ikgen.runtime.angles import wrap_angles
 from ikgen.runtime.branches import BRANCH_FUNCTIONS
+from ikgen.runtime.free_solutions import call_free, free_family
 from ikgen.runtime import layout
 from ikgen.runtime.inputs import start_array
 from ikgen.runtime.options import IKOptions, check_attempts, check_distinct_tol, keyword_items, merged, seed_rng
@@ -195,9 +196,11 @@ def _read_only(values):
     return copy
 
 
-def _call(robot, r, lower, upper, continuous, q0, locked=False):
-    """One all_into (locked: all_locked_into) call: (q (k, n), meta (k, 8), summary (6,))."""
-    entry = robot.module.all_locked_into if locked else robot.module.all_into
+def _call(robot, r, lower, upper, continuous, q0, locked=False, entry=None, extra=()):
+    """One all_into (locked: all_locked_into; or ``entry`` with the ``extra`` arguments after the
+    usual ones) call: (q (k, n), meta (k, 8), summary (6,))."""
+    if entry is None:
+        entry = robot.module.all_locked_into if locked else robot.module.all_into
     base_rows = max(int(r.aparams[0]), CLOSED_FORM_MAX_ANSWERS) + 1
     rows = base_rows
     while True:
@@ -205,7 +208,7 @@ def _call(robot, r, lower, upper, continuous, q0, locked=False):
         try:
             count = entry(r.target, q0, lower, upper, continuous, r.params, r.params_full, r.ip_each, r.ip_full,
                           r.aparams, r.metric_w, b.ws, robot._no_history, b.raw_q, b.raw_exact, b.base, b.base_meta,
-                          b.q_out, b.meta, b.summary)
+                          b.q_out, b.meta, b.summary, *extra)
             if count <= b.rows:
                 return b.q_out[:max(count, 0)].copy(), b.meta[:max(count, 0)].copy(), b.summary[:6].copy()
             rows = count
@@ -267,21 +270,28 @@ def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, ac
         return AllSolutions(q, meta, complete=bool(complete), singular=bool(summary[1] == 1.0),
                             method=method, branches=branches, candidates=int(summary[2]))
     (j, name, values), = frees
-    r.aparams[5] = 0.0  # the module's closed form is of the whole arm, not of the locked chain
+    # the module's closed form is of the whole arm; the locked chain may have its own (free_solutions)
+    family = free_family(robot, j)
+    r.aparams[5] = 0.0 if family is None else 1.0
     lower, upper, continuous = robot.lower.copy(), robot.upper.copy(), robot.continuous.copy()
     continuous[j] = False
-    parts, singular = [], False
+    parts, singular, complete = [], False, family is not None and len(values) == 1
     for v in values:
         lower[j] = upper[j] = v
         start = r.q0.copy()
         start[j] = v
-        q, meta, summary = _call(robot, r, _read_only(lower), _read_only(upper), _read_only(continuous), start,
-                                 locked=True)
+        limits = (_read_only(lower), _read_only(upper), _read_only(continuous))
+        if family is None:
+            q, meta, summary = _call(robot, r, *limits, start, locked=True)
+        else:  # complete: every branch of an exact family listed, none singular, the family holds at v
+            q, meta, summary, holds = call_free(robot, _call, r, *limits, start, j, float(v))
+            complete = complete and holds and summary[0] == 1.0
         parts.append((q, meta))
         singular = singular or summary[1] == 1.0
     q, meta = _merged_sets(robot, parts, q0 is not None, r.q0, code, r.metric_w)
     q, meta = _filtered(robot, q, meta, accept)
-    return AllSolutions(q, meta, complete=False, singular=bool(singular), method=f"free_joint:{name}")
+    method = f"free_joint:{name}" + ("" if family is None else f":closed_form:{family}")
+    return AllSolutions(q, meta, complete=bool(complete), singular=bool(singular), method=method)
 
 
 def sampled_in_python(robot, target, attempts=64, *, q0=None, metric="max", turns=False, accept=None, free=None,

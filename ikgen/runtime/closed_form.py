@@ -38,7 +38,7 @@ _WRIST_ALIGNED = 0.999
 
 
 @numba.njit(inline="always")
-def no_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def no_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     """For arms without a closed form: never a start."""
     return False
 
@@ -103,7 +103,7 @@ def _three_parallel(g, t0, t1, t2, p, store, out):
 # not inlined into the caller at numba's level: numba's parallel array analysis (ik_batch's prange)
 # trips over the tuple unpacking here ("Dimension mismatch"); LLVM still inlines the call
 @numba.njit(cache=True)
-def three_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def three_parallel_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     """Write into q the closed-form answer nearest q0 within the limits, exact answers first;
     False when none lies within the limits (q is then scratch). target: (4, 4) T_base_tool;
     q0, q: (6,); work: float64[layout.CLOSED_FORM_WORK] scratch."""
@@ -123,7 +123,7 @@ def three_parallel_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def three_parallel_mirrored_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def three_parallel_mirrored_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     """three_parallel_seed for a chain of the family read from the tool to the base (g packed
     for ``three_parallel_mirrored``: axes 5-3 parallel, axes 2 and 1 meeting)."""
     t0, t1, t2, p = inverse_pose_columns(target)

@@ -1,9 +1,11 @@
 """Every closed-form family's two jitted entry points, by name, for the generated modules
 (``CLOSED_FORM = '<family>'`` selects ``<family>_seed`` and ``<family>_all`` here):
 
-    <family>_seed(g, target, q0, n, lower, upper, continuous, q, work) -> bool
+    <family>_seed(g, target, q0, locked, lower, upper, continuous, q, work) -> bool
         the answer nearest q0 within the limits into q (the DLS loop's closed-form start);
-        work: float64[layout.CLOSED_FORM_WORK]
+        work: float64[layout.CLOSED_FORM_WORK]; locked: the one locked joint (its value in q on
+        entry) or -1, read only by the free-joint start of a 7-joint arm (free_joint.py): a
+        6-joint arm's locked solve has no closed-form start
     <family>_all(g, target, q_out, exact_out) -> int
         every raw answer: q_out float64[layout.CLOSED_FORM_MAX_ANSWERS, 6] (angles in (-pi, pi],
         prismatic values as they are, limits not applied, turns not expanded), exact_out

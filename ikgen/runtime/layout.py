@@ -25,3 +25,16 @@ def scratch_size(n: int, m: int) -> int:
     the distances of the start table's rows to the target, the closed-form answers compared."""
     k = max(m, n)
     return 6 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW + START_TABLE_ROWS + CLOSED_FORM_WORK
+
+# The free-joint closed form (runtime/free_joint.py): the spherical families a 7-joint arm's chain
+# with one joint locked may belong to, by code (variant + 4 if mirrored, spherical.py's variants)
+FREE_KINDS = ("spherical_two_parallel", "spherical_two_intersecting", "spherical_two_intersecting_prismatic",
+              "spherical", "spherical_two_parallel_mirrored", "spherical_two_intersecting_mirrored",
+              "spherical_two_intersecting_prismatic_mirrored", "spherical_mirrored")
+# a free-joint ik_all call's buffer: k, v, flags (8), the packed geometry, the 6-joint answers and flags
+FREE_BUFFER = 8 + SPHERICAL_SIZE + CLOSED_FORM_MAX_ANSWERS * 6 + CLOSED_FORM_MAX_ANSWERS
+
+
+def free_geometry_size(n: int) -> int:
+    """float64 entries of a module's FREE_JOINT_GEOMETRY for n joints (runtime/free_joint.py)."""
+    return 8 * n + 16 + 2

@@ -108,8 +108,8 @@ def solve(lower, upper, continuous, hold, target, q0, params, iparams, F, J, scr
     weights, work) fills e and returns (error, position error, orientation error); rank(F, target,
     frame, weights, table_f, rot_weight, near, dist) returns q0's distance to the target and fills
     the start table's when q0's is at least near (lie.pose_start_rank); closed_form_start(geometry,
-    target, q0, n, lower, upper, continuous, q, answers) writes a closed-form start into q
-    (closed_form.py). Nothing is allocated here, so a solve called from Python costs no
+    target, q0, locked, lower, upper, continuous, q, answers) writes a closed-form start into q
+    (family_solvers.py; locked: the one locked joint, its value in q, or -1). Nothing is allocated here, so a solve called from Python costs no
     allocation. The answer written to q_out is the best iterate found (within limits when one
     was); status CONVERGED means its own FK matched the target within tol and it is within limits.
     """
@@ -180,10 +180,11 @@ def solve(lower, upper, continuous, hold, target, q0, params, iparams, F, J, scr
     for i in range(n):
         q[i] = q0[i]
     project(q, n, lower, upper, continuous, wraps, method == DLS, False)
+    apply_lock(q, n, lock_mask, lock_value, locked)  # a free-joint closed form reads the locked value in q
     if method == DLS and (iparams[6] & AID_CLOSED_FORM) != 0:
         start_from_closed_form(closed_form_start, closed_form_geometry, target, q0, n, m, weights, lower, upper,
-                                continuous, wraps, q, answers)
-    apply_lock(q, n, lock_mask, lock_value, locked)
+                                continuous, wraps, q, answers, lock_mask, locked)
+        apply_lock(q, n, lock_mask, lock_value, locked)
 
     total = 0
     restarts = 0

@@ -134,6 +134,15 @@ def _locked_pairs(locked) -> tuple:
     return tuple(out)
 
 
+def free_joint_locked(robot, locked) -> bool:
+    """Is ``locked`` one joint of ``robot`` whose locking leaves a chain with a closed form
+    (the module's FREE_JOINTS)?"""
+    if robot is None or len(locked) != 1:
+        return False
+    names = {row[0] for row in getattr(robot.module, "FREE_JOINTS", ())}
+    return locked[0][0] in names
+
+
 def _numpy_all_finite(values) -> bool:
     return bool(np.isfinite(values).all())
 
@@ -289,7 +298,9 @@ class IKOptions:
         ``robot`` here, params continues with their values and iparams with [bits, 0]
         (``ikgen.runtime.choice``)."""
         params = np.concatenate([[self.tol, self.damping, self.step_max, self.timeout or 0.0], np.ones(task_dim)])
-        closed_form = self.closed_form and not self.locked  # the closed form's answers move every joint
+        # a 6-joint closed form's answers move every joint; a 7-joint arm with one joint locked may
+        # have one of the other six (its module's FREE_JOINTS)
+        closed_form = self.closed_form and (not self.locked or free_joint_locked(robot, self.locked))
         iparams = [METHODS[self.method], self.resolved_max_iter, self.resolved_max_restarts, self.seed,
                    FRAMES[self.frame], self.attempt_iter,
                    codes.AID_WRAP_TURNS | (codes.AID_START_TABLE if self.start_table else 0)

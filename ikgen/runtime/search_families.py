@@ -289,7 +289,7 @@ def two_intersecting_all(g, target, q_out, exact_out):
 
 
 @numba.njit  # not cached: it passes kernels to _search_1d as values (numba cannot cache that)
-def two_intersecting_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def two_intersecting_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     """The answer nearest q0 within the limits into q (False when none); work: float64[>= 112]."""
     q_all = view2d(work, 0, 16, 6)
     count = two_intersecting_all(g, target, q_all, work[96:112])
@@ -354,7 +354,7 @@ def two_parallel_all(g, target, q_out, exact_out):
 
 
 @numba.njit  # not cached: it passes kernels to _search_1d as values (numba cannot cache that)
-def two_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def two_parallel_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     """The answer nearest q0 within the limits into q (False when none); work: float64[>= 112]."""
     q_all = view2d(work, 0, 16, 6)
     count = two_parallel_all(g, target, q_all, work[96:112])

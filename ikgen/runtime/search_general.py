@@ -218,7 +218,7 @@ def general_6r_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def general_6r_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def general_6r_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     """The answer nearest q0 within the limits into q (False when none); work: float64[>= 112]."""
     q_all = view2d(work, 0, 16, 6)
     count = general_6r_all(g, target, q_all, work[96:112])

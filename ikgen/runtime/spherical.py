@@ -164,7 +164,7 @@ def _all(g, variant, mirrored, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def spherical_two_parallel_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_two_parallel_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     """The answer nearest q0 within the limits into q (runtime/family_solvers.py's contract)."""
     return _seed(g, numba.int64(TWO_PARALLEL), np.bool_(False), target, q0, lower, upper, continuous, q, work)
 
@@ -176,7 +176,7 @@ def spherical_two_parallel_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def spherical_two_intersecting_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_two_intersecting_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     return _seed(g, numba.int64(TWO_INTERSECTING), np.bool_(False), target, q0, lower, upper, continuous, q, work)
 
 
@@ -186,7 +186,7 @@ def spherical_two_intersecting_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def spherical_two_intersecting_prismatic_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_two_intersecting_prismatic_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     return _seed(g, numba.int64(TWO_INTERSECTING_PRISMATIC), np.bool_(False), target, q0, lower, upper, continuous, q, work)
 
 
@@ -196,7 +196,7 @@ def spherical_two_intersecting_prismatic_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def spherical_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     return _seed(g, numba.int64(GENERAL), np.bool_(False), target, q0, lower, upper, continuous, q, work)
 
 
@@ -206,7 +206,7 @@ def spherical_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def spherical_two_parallel_mirrored_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_two_parallel_mirrored_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     return _seed(g, numba.int64(TWO_PARALLEL), np.bool_(True), target, q0, lower, upper, continuous, q, work)
 
 
@@ -216,7 +216,7 @@ def spherical_two_parallel_mirrored_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def spherical_two_intersecting_mirrored_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_two_intersecting_mirrored_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     return _seed(g, numba.int64(TWO_INTERSECTING), np.bool_(True), target, q0, lower, upper, continuous, q, work)
 
 
@@ -226,7 +226,7 @@ def spherical_two_intersecting_mirrored_all(g, target, q_out, exact_out):
 
 
 @numba.njit(cache=True)
-def spherical_two_intersecting_prismatic_mirrored_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_two_intersecting_prismatic_mirrored_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     return _seed(g, numba.int64(TWO_INTERSECTING_PRISMATIC), np.bool_(True), target, q0, lower, upper, continuous, q, work)
 
 
@@ -236,7 +236,7 @@ def spherical_two_intersecting_prismatic_mirrored_all(g, target, q_out, exact_ou
 
 
 @numba.njit(cache=True)
-def spherical_mirrored_seed(g, target, q0, n, lower, upper, continuous, q, work):
+def spherical_mirrored_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     return _seed(g, numba.int64(GENERAL), np.bool_(True), target, q0, lower, upper, continuous, q, work)
 
 

@@ -27,16 +27,24 @@ def next_nearest(dist, rows, last_d, last_row):
 
 @numba.njit(inline="always")
 def start_from_closed_form(closed_form_start, closed_form_geometry, target, q0, n, m, weights, lower, upper,
-                            continuous, wraps, q, answers):
+                            continuous, wraps, q, answers, lock_mask, locked):
     """q = the closed-form answer nearest q0 when the target is a full pose (no masked
-    component); q0 projected onto the limits when no answer lies within them."""
+    component); q0 projected onto the limits when no answer lies within them. The start is told
+    the one locked joint (its value already in q; -1: none, -2: more than one), which only a
+    free-joint closed form (free_joint.py) uses."""
     full = True
     for r in range(m):
         full = full and weights[r] > 0.0
     if full:
+        which = -1
+        if locked:
+            for i in range(n):
+                if lock_mask[i] > 0.0:
+                    which = i if which == -1 else -2
         # q0's nearest exact answer: its pose is nearer than table_near, so the table is not
         # ranked; if it fails after all (a target out of reach), restarts rank the table
-        if not closed_form_start(closed_form_geometry, target, q0, n, lower, upper, continuous, q, answers):
+        if which == -2 or not closed_form_start(closed_form_geometry, target, q0, which, lower, upper, continuous, q,
+                                                answers):
             for i in range(n):  # no answer within the limits: q0 after all
                 q[i] = q0[i]
             project(q, n, lower, upper, continuous, wraps, True, False)

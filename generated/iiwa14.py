@@ -3,7 +3,7 @@
 # Source: robots/iiwa14.yaml
 # Regenerate: ikgen build robots/iiwa14.yaml
 # format: 2 | source-sha256: dc8ac240c08af6395d0bdab6d550d812eb796c816b7a6c10d39fffbe2c453880 | runtime-sha256: 548fc4889f210994b4e683dabdc4d90b578045cbcf8a7e254a9a867a0aebe108
-# file-sha256: 0e37901301172b2ea7a886bd091d7d4c3fa1e571b8c69f405424c62e672b4a62
+# file-sha256: 8201f049212bbfe2e1a496a1b3bdf5729d53c77765f5f34da0e83a8c39f99ad2
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'iiwa14': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4). Free-joint closed form: A1 locked -> spherical_two_intersecting; A2 locked -> spherical_two_intersecting; A3 locked -> spherical_two_intersecting; A4 locked -> spherical; A5 locked -> spherical_two_intersecting_mirrored; A6 locked -> spherical_two_intersecting_mirrored; A7 locked -> spherical_two_intersecting_mirrored."""
 import math
@@ -732,7 +732,7 @@ FREE_JOINTS = (
     ('A6', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
     ('A7', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
 )
-FREE_JOINT_GEOMETRY = np.array([1.0, 1.0, 1.0, 3.0, 5.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.306, 0.0, 0.0, 0.36, 0.0, 0.0, 1.306, 0.0, 0.0, 0.78, 0.0, 0.0, 1.306, 0.0, 0.0, 1.18, 0.0, 0.0, 1.306, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.306, 0.0, 0.0, 0.0, 1.0, -1.0, 1.306])  # runtime/free_joint.py's layout
+FREE_JOINT_GEOMETRY = np.array([1.0, 1.0, 1.0, 3.0, 5.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.306, 0.0, 0.0, 0.36, 0.0, 0.0, 1.306, 0.0, 0.0, 0.78, 0.0, 0.0, 1.306, 0.0, 0.0, 1.18, 0.0, 0.0, 1.306, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.306, 0.0, 0.0, 0.0, 1.0, 2.0, 1.306])  # runtime/free_joint.py's layout
 
 
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch

@@ -3,7 +3,7 @@
 # Source: robots/panda.yaml
 # Regenerate: ikgen build robots/panda.yaml
 # format: 2 | source-sha256: c0d36cd58104f7fd64567b1269527992128565dccf6f88091ee5fac1749830e1 | runtime-sha256: 548fc4889f210994b4e683dabdc4d90b578045cbcf8a7e254a9a867a0aebe108
-# file-sha256: 1d59cb448ddc442872defbaf022121bcc129bc1d3392076540a330683a131171
+# file-sha256: 9e5b437353ddd55e26233f7d3f677deab619c3b2845a6364d1de54a6ef5e41a0
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'panda': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4). Free-joint closed form: panda_joint4 locked -> spherical_mirrored; panda_joint5 locked -> spherical_mirrored; panda_joint6 locked -> spherical_two_intersecting_mirrored; panda_joint7 locked -> spherical_two_intersecting_mirrored."""
 import math
@@ -797,7 +797,7 @@ FREE_JOINTS = (
     ('panda_joint6', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
     ('panda_joint7', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
 )
-FREE_JOINT_GEOMETRY = np.array([-1.0, -1.0, -1.0, 7.0, 7.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.926, 0.0, 0.0, 0.333, 0.0, 0.0, 0.926, 0.0825, 0.0, 0.649, 0.0, 0.0, 0.926, 0.0, 0.0, 1.033, 0.088, 0.0, 0.926, 1.0, 0.0, 0.0, 0.088, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.926, 0.0, 0.0, 0.0, 1.0, -1.0, 1.033])  # runtime/free_joint.py's layout
+FREE_JOINT_GEOMETRY = np.array([-1.0, -1.0, -1.0, 7.0, 7.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.926, 0.0, 0.0, 0.333, 0.0, 0.0, 0.926, 0.0825, 0.0, 0.649, 0.0, 0.0, 0.926, 0.0, 0.0, 1.033, 0.088, 0.0, 0.926, 1.0, 0.0, 0.0, 0.088, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.926, 0.0, 0.0, 0.0, 1.0, 5.0, 1.033])  # runtime/free_joint.py's layout
 
 
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch

@@ -3,7 +3,7 @@
 # Source: robots/panda_mjcf.yaml
 # Regenerate: ikgen build robots/panda_mjcf.yaml
 # format: 2 | source-sha256: 712cb94821d7c0fee790c23e3db324ab5363dda82413c1d600bbc1e5f8b8e60c | runtime-sha256: 548fc4889f210994b4e683dabdc4d90b578045cbcf8a7e254a9a867a0aebe108
-# file-sha256: 062c57e785dd0c7d63697ee45e66b1635647a5c23d9f4c19a185a7b5cb098b74
+# file-sha256: d0f92c08045b41de8c997398e19866f42b37afc0b607bd2a7882ece38d334ef9
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'panda_mjcf': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4). Free-joint closed form: joint4 locked -> spherical_mirrored; joint5 locked -> spherical_mirrored; joint6 locked -> spherical_two_intersecting_mirrored; joint7 locked -> spherical_two_intersecting_mirrored."""
 import math
@@ -805,7 +805,7 @@ FREE_JOINTS = (
     ('joint6', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
     ('joint7', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
 )
-FREE_JOINT_GEOMETRY = np.array([-1.0, -1.0, -1.0, 7.0, 7.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.926, 0.0, 0.0, 0.333, 0.0, 0.0, 0.926, 0.0825, 0.0, 0.649, 0.0, 0.0, 0.926, 0.0, 0.0, 1.033, 0.088, 0.0, 0.926, -0.707106805879, -0.707106756495, 0.0, 0.088, -0.707106756495, 0.707106805879, 0.0, 0.0, 0.0, 0.0, -1.0, 0.926, 0.0, 0.0, 0.0, 1.0, -1.0, 1.033])  # runtime/free_joint.py's layout
+FREE_JOINT_GEOMETRY = np.array([-1.0, -1.0, -1.0, 7.0, 7.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.926, 0.0, 0.0, 0.333, 0.0, 0.0, 0.926, 0.0825, 0.0, 0.649, 0.0, 0.0, 0.926, 0.0, 0.0, 1.033, 0.088, 0.0, 0.926, -0.707106805879, -0.707106756495, 0.0, 0.088, -0.707106756495, 0.707106805879, 0.0, 0.0, 0.0, 0.0, -1.0, 0.926, 0.0, 0.0, 0.0, 1.0, 5.0, 1.033])  # runtime/free_joint.py's layout
 
 
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch

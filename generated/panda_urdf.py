@@ -3,7 +3,7 @@
 # Source: robots/panda_urdf.yaml
 # Regenerate: ikgen build robots/panda_urdf.yaml
 # format: 2 | source-sha256: f2141b7c95ac2e64069e7291c868449901261a61bb577e242e129ff1806e9c6b | runtime-sha256: 548fc4889f210994b4e683dabdc4d90b578045cbcf8a7e254a9a867a0aebe108
-# file-sha256: 93bd4eb955c649251325d8101d224c8c1e5bda2a788a981c505db4c11517aafc
+# file-sha256: 6f7aa1a33b847d08c6c423eca8a62e8e47ff00b95582fe35c3785e0e50f2398f
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'panda_urdf': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4). Free-joint closed form: panda_joint4 locked -> spherical_mirrored; panda_joint5 locked -> spherical_mirrored; panda_joint6 locked -> spherical_two_intersecting_mirrored; panda_joint7 locked -> spherical_two_intersecting_mirrored."""
 import math
@@ -793,7 +793,7 @@ FREE_JOINTS = (
     ('panda_joint6', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
     ('panda_joint7', 'spherical_two_intersecting_mirrored', 'exact, up to 8 answers: q3 sp3, q1 q2 sp2, q5 sp4 (half-angle form), q6 sp1, q4 sp1'),
 )
-FREE_JOINT_GEOMETRY = np.array([-1.0, -1.0, -1.0, 7.0, 7.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.926, 0.0, 0.0, 0.333, 0.0, 0.0, 0.926, 0.0825, 0.0, 0.649, 0.0, 0.0, 0.926, 0.0, 0.0, 1.033, 0.088, 0.0, 0.926, 1.0, 0.0, 0.0, 0.088, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.926, 0.0, 0.0, 0.0, 1.0, -1.0, 1.033])  # runtime/free_joint.py's layout
+FREE_JOINT_GEOMETRY = np.array([-1.0, -1.0, -1.0, 7.0, 7.0, 5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.926, 0.0, 0.0, 0.333, 0.0, 0.0, 0.926, 0.0825, 0.0, 0.649, 0.0, 0.0, 0.926, 0.0, 0.0, 1.033, 0.088, 0.0, 0.926, 1.0, 0.0, 0.0, 0.088, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.926, 0.0, 0.0, 0.0, 1.0, 5.0, 1.033])  # runtime/free_joint.py's layout
 
 
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch

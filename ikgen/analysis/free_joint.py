@@ -107,7 +107,20 @@ def free_joint_doc(table) -> list[tuple[str, str, str]]:
     return [(name, kind, family_method(kind)) for _, name, kind in table]
 
 
-def plain_start_joint(table) -> int:
-    """The joint a plain solve (no joint locked) of the arm keeps at q0's value for its closed-form
-    start: -1, none (see runtime/free_joint.py)."""
-    return -1
+def plain_start_joint(table, n=7) -> int:
+    """The joint a plain solve (no joint locked) keeps at q0's value for its closed-form start
+    (runtime/free_joint.py): of the joints whose family is the cheapest (families.EXACT_FAMILIES'
+    order), the one nearest the middle of the chain (the elbow: its value moves the tool least
+    among them and leaves the most targets reachable with the other six within their limits);
+    -1 without a lockable joint. Measured against numeric starts only (docs/redundancy.md): the
+    Panda's panda_joint6 and the iiwa's A3 cut the median plain solve by 10 and 15 %."""
+    if not table:
+        return -1
+    order = [name for name, _ in EXACT_FAMILIES]
+
+    def rank(row):
+        k, _, kind = row
+        base = kind[:-len("_mirrored")] if kind.endswith("_mirrored") else kind
+        return order.index(base), abs(2 * k - (n - 1)), k
+
+    return min(table, key=rank)[0]

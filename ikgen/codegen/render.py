@@ -314,7 +314,7 @@ def _free_joint_parts(spec, kernels):
     if not table:
         return {"free_import": "", "free_constants": "", "free_entry": "", "loop_start": None,
                 "loop_geometry": "CLOSED_FORM_GEOMETRY"}, []
-    geometry = clean_floats(free_joint_geometry(spec, chain, table, plain_start_joint(table)))
+    geometry = clean_floats(free_joint_geometry(spec, chain, table, plain_start_joint(table, spec.dof)))
     rows = "FREE_JOINTS = (\n" + "".join(f"    {row!r},\n" for row in free_joint_doc(table)) + ")"
     return {"free_import": "\nfrom ikgen.runtime import free_joint as _free_joint",
             "free_constants": _FREE_CONSTANTS.substitute(rows=rows, geometry=_floats(geometry)),

@@ -120,7 +120,7 @@ def plain_start_joint(table, n=7) -> int:
 
     def rank(row):
         k, _, kind = row
-        base = kind[:-len("_mirrored")] if kind.endswith("_mirrored") else kind
+        base = kind.removesuffix("_mirrored")
         return order.index(base), abs(2 * k - (n - 1)), k
 
     return min(table, key=rank)[0]

@@ -38,7 +38,13 @@ import numba
 from ikgen.runtime._numba_ext import view2d
 from ikgen.runtime.closed_form_pick import nearest_turn
 from ikgen.runtime.layout import CLOSED_FORM_MAX_ANSWERS, SPHERICAL_SIZE
-from ikgen.runtime.spherical import GENERAL, TWO_INTERSECTING, TWO_INTERSECTING_PRISMATIC, TWO_PARALLEL, _all
+from ikgen.runtime.spherical import (
+    GENERAL,
+    TWO_INTERSECTING,
+    TWO_INTERSECTING_PRISMATIC,
+    TWO_PARALLEL,
+    _all,
+)
 from ikgen.runtime.subproblems import add, cross, dot, rot, scale, sub, vec
 
 # the tolerances of analysis/families.py (its module docstring): parallel, meeting, clearly apart
@@ -241,7 +247,7 @@ def free_joint_seed(g, target, q0, locked, lower, upper, continuous, q, work):
                 e = t - q0[i]
             else:
                 t = nearest_turn(t, q0[i], lower[i], upper[i], continuous[i])
-                inside = inside and t == t
+                inside = inside and not math.isnan(t)
                 e = t - q0[i]
                 if continuous[i]:
                     e = e - 2.0 * math.pi * math.floor(e / (2.0 * math.pi) + 0.5)

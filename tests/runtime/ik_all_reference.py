@@ -100,3 +100,16 @@ def ur5_analytic(T) -> list:
         if all(np.abs((q - o + math.pi) % (2 * math.pi) - math.pi).max() > 1e-6 for o in distinct):
             distinct.append(q)
     return distinct
+
+
+# iiwa14 (robots/iiwa14.yaml): standard DH rows (a, alpha, d), all theta offsets 0
+IIWA_ROWS = ((0.0, -math.pi / 2, 0.36), (0.0, math.pi / 2, 0.0), (0.0, math.pi / 2, 0.42), (0.0, -math.pi / 2, 0.0),
+             (0.0, -math.pi / 2, 0.4), (0.0, math.pi / 2, 0.0), (0.0, 0.0, 0.126))
+
+
+def iiwa_fk(q) -> np.ndarray:
+    """T_base_tool of the iiwa 14 (standard DH product)."""
+    T = np.eye(4)
+    for (a, alpha, d), qi in zip(IIWA_ROWS, q):
+        T = T @ _standard(a, alpha, d, qi)
+    return T

@@ -182,7 +182,9 @@ def test_panda_with_a_locked_joint_keeps_it_and_meets_the_target(panda):
         q = panda.random_q(rng)
         T = panda_fk(q)
         s = panda.ik_all(T, free={"panda_joint7": float(q[6])}, attempts=32)
-        assert len(s) >= 1 and s.method == "free_joint:panda_joint7" and not s.complete
+        # the locked chain has a closed form (tests/runtime/test_free_joint.py): every answer
+        assert len(s) >= 1 and s.method.startswith("free_joint:panda_joint7:closed_form:")
+        assert s.complete or s.singular
         for a in s.q:
             assert a[6] == q[6] and panda.within_limits(a) and pose_error(panda_fk(a), T) < 1e-10
     swept = panda.ik_all(T, free={"panda_joint7": None}, free_samples=3, attempts=16)

@@ -1,0 +1,161 @@
+"""The free-joint closed form on the 7-DOF arms: ik with one joint locked (closed-form start vs
+numeric starts only) and ik_all with a free joint (the locked chain's closed form), judged by an
+independent FK (a numpy DH product read from the robot file, not the generated kernels) and, for
+ik_all, against a dense random-start search of the locked problem.
+
+Per (robot, locked joint): N problems, target = FK of a configuration q drawn uniformly within
+the limits with the joint at v = 0.3 (the target stays reachable), q0 a second draw; the options
+bound once (the loop's own cost, as a control loop calls it):
+  closed-form start   robot.solver(tol=1e-10, locked={name: v})(T, q0)
+  numeric starts      the same with closed_form=False (the locked solve without the free-joint form)
+Success: position error < 1e-9 m and rotation angle < 1e-9 rad by the independent FK, within the
+limits, the locked joint exactly v. Reported: success, mean iterations, median time per call (us).
+The UR5's robot.solver(tol=1e-10, closed_form=False) (numeric starts only) in the same run is the
+reference.
+
+ik_all(T, free={name: v}), v = q[k] of each draw: median time per call (us), answers per call, the share marked
+complete, and completeness against the dense search: per problem, S random starts within the
+limits (the joint held at v), each one locked DLS solve with no restarts, no start table and no
+closed form (ik_batch), the converged answers within the limits de-duplicated modulo a turn
+(SAME); "same set" counts the problems where ik_all's answers and the search's are the same
+set, "missed" those where the search found an answer ik_all lacks.
+
+    PYTHONPATH=. python benchmarks/free_joint.py [N] [--starts S]
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import _common
+import numpy as np
+from redundancy import dh_fk_factory, success
+
+import ikgen
+
+ROOT = Path(__file__).resolve().parents[1]
+CASES = (("panda", "panda_joint7"), ("iiwa14", "A3"), ("iiwa14", "A7"))
+LOCKED_VALUE = 0.3  # the locked value of the ik rows (targets: FK of draws with the joint at it)
+SAME = 1e-5  # rad: two answers are one (near a singularity a converged answer is only this exact)
+
+
+def _wrapped(d):
+    return (d + math.pi) % (2 * math.pi) - math.pi
+
+
+def distinct(rows, tol=SAME):
+    out = []
+    for q in rows:
+        if not any(np.abs(_wrapped(q - o)).max() < tol for o in out):
+            out.append(q)
+    return out
+
+
+def same_set(a, b, tol=SAME):
+    return len(a) == len(b) and all(any(np.abs(_wrapped(x - y)).max() < tol for y in b) for x in a)
+
+
+def dense_search(robot, T, name, v, starts, rng):
+    """Every distinct answer a dense random-start locked search finds (see the module docstring)."""
+    k = robot.joint_names.index(name)
+    q0s = np.array([robot.random_q(rng) for _ in range(starts)])
+    q0s[:, k] = v
+    res = robot.ik_batch(np.repeat(T[None], starts, axis=0), q0s, locked={name: v}, closed_form=False,
+                         start_table=False, max_restarts=0, tol=1e-10)
+    good = [res.q[i] for i in range(starts) if res.converged[i]]
+    return distinct(good)
+
+
+def ik_rows(robot, fk, name, n, v=LOCKED_VALUE):
+    rng = np.random.default_rng(0)
+    k = robot.joint_names.index(name)
+    qs = np.array([robot.random_q(rng) for _ in range(n)])
+    qs[:, k] = v
+    targets = np.array([fk(q) for q in qs])
+    starts = np.array([robot.random_q(rng) for _ in range(n)])
+    rows = []
+    for label, extra in (("closed-form start", {}), ("numeric starts", {"closed_form": False})):
+        solver = robot.solver(tol=1e-10, locked={name: v}, **extra)
+        solver(targets[0], starts[0])  # compiled before timing
+        ok, iters, times = 0, [], []
+        for i in range(n):
+            t = time.perf_counter()
+            res = solver(targets[i], starts[i])
+            times.append(time.perf_counter() - t)
+            ok += success(robot, fk, targets[i], res.q) and res.q[k] == v
+            iters.append(res.iterations)
+        rows.append((label, ok / n, float(np.mean(iters)), float(np.median(times)) * 1e6))
+    return rows
+
+
+def ik_all_row(robot, fk, name, n, search_starts):
+    rng = np.random.default_rng(1)
+    k = robot.joint_names.index(name)
+    times, counts, complete, same, missed, bad = [], [], 0, 0, 0, 0
+    for i in range(n):
+        q = robot.random_q(rng)
+        T, v = fk(q), float(q[k])
+        t = time.perf_counter()
+        s = robot.ik_all(T, free={name: v}, tol=1e-10)
+        times.append(time.perf_counter() - t)
+        counts.append(len(s))
+        complete += s.complete
+        bad += sum(not (success(robot, fk, T, a) and a[k] == v) for a in s.q)
+        found = dense_search(robot, T, name, v, search_starts, rng)
+        same += same_set(list(s.q), found)
+        missed += any(not any(np.abs(_wrapped(f - a)).max() < SAME for a in s.q) for f in found)
+    return (float(np.median(times)) * 1e6, float(np.mean(counts)), complete / n, same, missed, bad)
+
+
+def main():
+    args = sys.argv[1:]
+    starts = 300
+    if "--starts" in args:
+        i = args.index("--starts")
+        starts = int(args[i + 1])
+        del args[i:i + 2]
+    n = int(args[0]) if args else 1000
+    info = _common.machine_info()
+    print("\n".join(_common.machine_lines(info)))
+    print(f"N = {n} problems per row; success by independent numpy DH FK at 1e-9; times: median per call")
+    print(f"ik with one joint locked at {LOCKED_VALUE} (options bound once)")
+    print(f"{'robot':8} {'locked':13} {'start':30} {'success':>8} {'mean iter':>9} {'median us':>10}")
+    robots = {}
+    for name, joint in CASES:
+        robot = robots.setdefault(name, ikgen.load(str(ROOT / "robots" / f"{name}.yaml")))
+        fk = dh_fk_factory(ROOT / "robots" / f"{name}.yaml")
+        q = robot.random_q(np.random.default_rng(5))
+        assert np.abs(fk(q) - robot.fk(q)).max() < 1e-12, "the numpy DH FK disagrees with the robot's"
+        for label, s, it, t in ik_rows(robot, fk, joint, n):
+            print(f"{name:8} {joint:13} {label:30} {100 * s:7.1f}% {it:9.2f} {t:10.1f}")
+    ur5 = ikgen.load(str(ROOT / "robots" / "ur5.yaml"))
+    fk = dh_fk_factory(ROOT / "robots" / "ur5.yaml")
+    rng = np.random.default_rng(0)
+    qs = [ur5.random_q(rng) for _ in range(n)]
+    starts_ur5 = [ur5.random_q(rng) for _ in range(n)]
+    solver = ur5.solver(tol=1e-10, closed_form=False)
+    solver(fk(qs[0]), starts_ur5[0])
+    ok, iters, times = 0, [], []
+    for q, q0 in zip(qs, starts_ur5):
+        T = fk(q)
+        t = time.perf_counter()
+        res = solver(T, q0)
+        times.append(time.perf_counter() - t)
+        ok += success(ur5, fk, T, res.q)
+        iters.append(res.iterations)
+    print(f"{'ur5':8} {'-':13} {'none locked, numeric starts':30} {100 * ok / n:7.1f}% {np.mean(iters):9.2f} "
+          f"{np.median(times) * 1e6:10.1f}")
+    print(f"\nik_all(T, free={{joint: v}}), N = {n}; dense search: {starts} locked random starts per problem")
+    print(f"{'robot':8} {'free':13} {'median us':>10} {'answers':>8} {'complete':>9} {'same set':>9} "
+          f"{'missed':>7} {'bad':>4}")
+    for name, joint in CASES:
+        robot = robots[name]
+        fk = dh_fk_factory(ROOT / "robots" / f"{name}.yaml")
+        t, c, comp, same, missed, bad = ik_all_row(robot, fk, joint, n, starts)
+        print(f"{name:8} {joint:13} {t:10.1f} {c:8.2f} {100 * comp:8.1f}% {same:4d}/{n:<4d} {missed:7d} {bad:4d}")
+
+
+if __name__ == "__main__":
+    main()

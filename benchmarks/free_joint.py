@@ -17,8 +17,10 @@ ik_all(T, free={name: v}), v = q[k] of each draw: median time per call (us), ans
 complete, and completeness against the dense search: per problem, S random starts within the
 limits (the joint held at v), each one locked DLS solve with no restarts, no start table and no
 closed form (ik_batch), the converged answers within the limits de-duplicated modulo a turn
-(SAME); "same set" counts the problems where ik_all's answers and the search's are the same
-set, "missed" those where the search found an answer ik_all lacks.
+(SAME = 1e-5 rad); "same set" counts the problems where ik_all's answers and the search's are
+the same set, "missed" those where the search found an answer farther than APART = 1e-2 rad from
+every ik_all answer (near a singularity the search's converged points scatter by up to ~1e-3 rad
+around an answer: they differ from the set, they are not missed answers).
 
     PYTHONPATH=. python benchmarks/free_joint.py [N] [--starts S]
 """
@@ -39,6 +41,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CASES = (("panda", "panda_joint7"), ("iiwa14", "A3"), ("iiwa14", "A7"))
 LOCKED_VALUE = 0.3  # the locked value of the ik rows (targets: FK of draws with the joint at it)
 SAME = 1e-5  # rad: two answers are one (near a singularity a converged answer is only this exact)
+APART = 1e-2  # rad: a search answer this far from every ik_all answer is one ik_all missed
 
 
 def _wrapped(d):
@@ -69,43 +72,53 @@ def dense_search(robot, T, name, v, starts, rng):
 
 
 def ik_rows(robot, fk, name, n, v=LOCKED_VALUE):
+    """(label, success, mean iterations, median us) of the two starts, timed interleaved (each
+    problem solved by both, in alternating order, so that load drift hits both alike)."""
     rng = np.random.default_rng(0)
     k = robot.joint_names.index(name)
     qs = np.array([robot.random_q(rng) for _ in range(n)])
     qs[:, k] = v
     targets = np.array([fk(q) for q in qs])
     starts = np.array([robot.random_q(rng) for _ in range(n)])
-    rows = []
-    for label, extra in (("closed-form start", {}), ("numeric starts", {"closed_form": False})):
-        solver = robot.solver(tol=1e-10, locked={name: v}, **extra)
+    labels = ("closed-form start", "numeric starts")
+    solvers = [robot.solver(tol=1e-10, locked={name: v}), robot.solver(tol=1e-10, locked={name: v}, closed_form=False)]
+    for solver in solvers:
         solver(targets[0], starts[0])  # compiled before timing
-        ok, iters, times = 0, [], []
-        for i in range(n):
+    ok, iters, times = [0, 0], [[], []], [[], []]
+    for i in range(n):
+        for j in ((0, 1) if i % 2 == 0 else (1, 0)):
             t = time.perf_counter()
-            res = solver(targets[i], starts[i])
-            times.append(time.perf_counter() - t)
-            ok += success(robot, fk, targets[i], res.q) and res.q[k] == v
-            iters.append(res.iterations)
-        rows.append((label, ok / n, float(np.mean(iters)), float(np.median(times)) * 1e6))
-    return rows
+            res = solvers[j](targets[i], starts[i])
+            times[j].append(time.perf_counter() - t)
+            ok[j] += success(robot, fk, targets[i], res.q) and res.q[k] == v
+            iters[j].append(res.iterations)
+    return [(labels[j], ok[j] / n, float(np.mean(iters[j])), float(np.median(times[j])) * 1e6) for j in (0, 1)]
 
 
 def ik_all_row(robot, fk, name, n, search_starts):
+    """ik_all's timing over all problems first (one pass, nothing else between the calls), then
+    each set checked and compared with the dense search."""
     rng = np.random.default_rng(1)
     k = robot.joint_names.index(name)
-    times, counts, complete, same, missed, bad = [], [], 0, 0, 0, 0
-    for i in range(n):
+    problems = []
+    for _ in range(n):
         q = robot.random_q(rng)
-        T, v = fk(q), float(q[k])
+        problems.append((fk(q), float(q[k])))
+    robot.ik_all(problems[0][0], free={name: problems[0][1]}, tol=1e-10)
+    times, sets = [], []
+    for T, v in problems:
         t = time.perf_counter()
         s = robot.ik_all(T, free={name: v}, tol=1e-10)
         times.append(time.perf_counter() - t)
+        sets.append(s)
+    counts, complete, same, missed, bad = [], 0, 0, 0, 0
+    for (T, v), s in zip(problems, sets):
         counts.append(len(s))
         complete += s.complete
         bad += sum(not (success(robot, fk, T, a) and a[k] == v) for a in s.q)
         found = dense_search(robot, T, name, v, search_starts, rng)
         same += same_set(list(s.q), found)
-        missed += any(not any(np.abs(_wrapped(f - a)).max() < SAME for a in s.q) for f in found)
+        missed += any(not any(np.abs(_wrapped(f - a)).max() < APART for a in s.q) for f in found)
     return (float(np.median(times)) * 1e6, float(np.mean(counts)), complete / n, same, missed, bad)
 
 

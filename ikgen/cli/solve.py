@@ -45,7 +45,7 @@ examples of the answer choice (Panda):
 FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts", "tol": "--tol",
          "seed": "--seed", "method": "--method", "quat_xyzw": "--quat", "quat_wxyz": "--quat-wxyz",
          "rpy": "--rpy", "position": "--target", "timeout": "--timeout", "attempts": "--attempts", "rest": "--rest",
-         "rest_weight": "--rest-weight", "locked": "--lock", "max_step": "--max-step"}
+         "rest_weight": "--rest-weight", "locked": "--lock", "free": "--lock", "max_step": "--max-step"}
 
 
 def add_parser(sub) -> None:
@@ -84,7 +84,8 @@ def add_parser(sub) -> None:
     s.add_argument("--max-step", type=number, default=None, metavar="S",
                    help="refuse answers moving a joint farther than S (rad or m) from --guess")
     s.add_argument("--all", action="store_true",
-                   help="print every distinct solution found from --attempts random starts (verified by FK)")
+                   help="print every distinct solution (verified by FK): an arm's closed form, else --attempts random "
+                        "starts; with one --lock, the joint held (a 7-DOF arm's free-joint closed form)")
     s.add_argument("--attempts", type=integer, default=64, metavar="N", help="random starts for --all (default 64)")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument("--plot", metavar="FIG", help="write the iterates + error figure (.png, .svg, .pdf)")
@@ -156,7 +157,12 @@ def run(args) -> int:
         if args.all:
             if pictures:
                 raise ikgen.SolverInputError("--all: pictures show one solve; drop --plot/--animate or --all")
-            solutions = robot.ik_all(target, attempts=args.attempts, tol=options.tol, seed=options.seed)
+            free = None
+            if args.lock:  # --all with --lock: every answer with that joint held (ik_all's free joint)
+                if len(args.lock) != 1:
+                    raise ikgen.SolverInputError("--lock: --all holds one joint; give --lock once")
+                free = dict(options.locked)
+            solutions = robot.ik_all(target, attempts=args.attempts, free=free, tol=options.tol, seed=options.seed)
             return _print_all(robot, solutions, args.json)
         result = robot.ik(target, q0=args.guess, options=options)
     except ikgen.SolverInputError as exc:

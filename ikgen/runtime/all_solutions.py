@@ -288,7 +288,8 @@ def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, ac
             complete = complete and holds and summary[0] == 1.0
         parts.append((q, meta))
         singular = singular or summary[1] == 1.0
-    q, meta = _merged_sets(robot, parts, q0 is not None, r.q0, code, r.metric_w)
+    # one value: the compiled call sorted its set already; several: the union, sorted again
+    q, meta = parts[0] if len(parts) == 1 else _merged_sets(robot, parts, q0 is not None, r.q0, code, r.metric_w)
     q, meta = _filtered(robot, q, meta, accept)
     method = f"free_joint:{name}" + ("" if family is None else f":closed_form:{family}")
     return AllSolutions(q, meta, complete=bool(complete), singular=bool(singular), method=method)

@@ -178,7 +178,9 @@ class IKOptions:
     that passes a limit of a joint whose limits span a full turn (module.WRAPS) moves a turn back
     inside rather than stopping at the limit: the same pose, within the limits.
     closed_form (dls, full-pose targets): arms with a closed-form IK (module.CLOSED_FORM, e.g. the
-    UR family) start from its exact answer nearest q0 within the limits; False: numeric starts only.
+    UR family) start from its exact answer nearest q0 within the limits; a 7-joint arm with a
+    free-joint closed form (module.FREE_JOINTS) from the answer of its six other joints with one
+    joint at its locked value (or, nothing locked, at q0's value); False: numeric starts only.
     history: keep every iterate (``IKResult.history``).
 
     Which answer (``ikgen.runtime.choice``, docs/redundancy.md); checked against the robot when

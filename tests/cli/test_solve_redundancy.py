@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from ikgen import cli
@@ -69,3 +70,22 @@ def test_help_shows_an_example_of_each_choice_flag(capsys):
     for example in ("--rest 0 0 0 -1.5 0 1.8 0.8 --rest-weight 1", "--limit-margin", "--lock panda_joint7=0.3",
                     "--max-step 0.5"):
         assert example in out
+
+
+@pytest.mark.slow  # compiles the Panda's solver
+def test_all_with_lock_lists_every_answer_with_the_joint_held(capsys, monkeypatch):
+    from generated import panda
+
+    q = np.array([0.3, -0.4, 0.2, -1.9, 0.4, 1.6, 0.3])
+    T = panda.robot.fk(q)
+    matrix = [repr(float(v)) for v in T.ravel()]
+    code, out, err = solve(capsys, monkeypatch, "generated/panda.py", "--matrix", *matrix,
+                           "--lock", "panda_joint7=0.3", "--all", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    expected = panda.robot.ik_all(T, free={"panda_joint7": 0.3})
+    assert data["count"] == len(expected) >= 1
+    assert all(s["q"][6] == 0.3 for s in data["solutions"])
+    code, out, err = solve(capsys, monkeypatch, "generated/panda.py", "--matrix", *matrix,
+                           "--lock", "panda_joint7=0.3", "--lock", "panda_joint6=1", "--all")
+    assert code == 2 and "--lock: --all holds one joint" in err

@@ -23,6 +23,7 @@ from tests.runtime.ik_all_reference import iiwa_fk, panda_fk, pose_error
 
 TWO_PI = 2 * math.pi
 SAME = 1e-5  # rad: near a singularity a converged answer is only this exact, so two answers closer are one
+APART = 1e-2  # rad: a search answer this far from every ik_all answer is one ik_all lacks
 CASES = [("panda", "panda_joint7", "spherical_two_intersecting_mirrored"),
          ("iiwa14", "A3", "spherical_two_intersecting"),
          ("iiwa14", "A7", "spherical_two_intersecting_mirrored")]
@@ -142,8 +143,8 @@ def _search(robot, T, joint, v, starts, rng):
     return _distinct([res.q[i] for i in range(starts) if res.converged[i]])
 
 
-def _covered(rows, by):
-    return all(any(np.abs(_wrapped(x - y)).max() < SAME for y in by) for x in rows)
+def _covered(rows, by, tol=SAME):
+    return all(any(np.abs(_wrapped(x - y)).max() < tol for y in by) for x in rows)
 
 
 def _check_answers(robot, fk, s, T, k, v):
@@ -178,9 +179,12 @@ def test_ik_all_with_a_free_joint_is_every_answer(name, joint, kind):
         found = _search(robot, T, joint, v, 400, rng)
         if not (len(found) == len(s) and _covered(found, s.q)):
             found = _distinct(found + _search(robot, T, joint, v, 4000, rng))
-        assert _covered(found, s.q), "the search found an answer ik_all lacks"
-        if not s.singular:
-            assert len(found) == len(s), (trial, len(found), len(s))
+        # near a singularity the search's converged points scatter around an answer (~1e-3 rad):
+        # they are not missed answers, and there the counts are not compared
+        assert _covered(found, s.q, APART), "the search found an answer ik_all lacks"
+        rest = [i for i in range(7) if i != k]
+        if not (s.singular or any(np.linalg.cond(robot.jacobian(a)[:, rest]) > 1e6 for a in s.q)):
+            assert len(found) == len(s) and _covered(found, s.q), (trial, len(found), len(s))
         answers += len(s)
         empty += len(s) == 0
     assert answers > 100 and empty < 50

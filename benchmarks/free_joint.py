@@ -17,10 +17,11 @@ ik_all(T, free={name: v}), v = q[k] of each draw: median time per call (us), ans
 complete, and completeness against the dense search: per problem, S random starts within the
 limits (the joint held at v), each one locked DLS solve with no restarts, no start table and no
 closed form (ik_batch), the converged answers within the limits de-duplicated modulo a turn
-(SAME = 1e-5 rad); "same set" counts the problems where ik_all's answers and the search's are
-the same set, "missed" those where the search found an answer farther than APART = 1e-2 rad from
-every ik_all answer (near a singularity the search's converged points scatter by up to ~1e-3 rad
-around an answer: they differ from the set, they are not missed answers).
+(SAME = 1e-5 rad). "singular": the sets with an answer whose Jacobian (the locked column left out)
+loses rank: a continuum meets the target within tol there (the search's converged points scatter
+along it by up to ~0.03 rad), so those are not compared. Of the others, "same set" counts the
+problems where ik_all's answers and the search's are the same set, "missed" those where the search
+found an answer farther than APART = 1e-2 rad from every ik_all answer.
 
     PYTHONPATH=. python benchmarks/free_joint.py [N] [--starts S]
 """
@@ -111,15 +112,18 @@ def ik_all_row(robot, fk, name, n, search_starts):
         s = robot.ik_all(T, free={name: v}, tol=1e-10)
         times.append(time.perf_counter() - t)
         sets.append(s)
-    counts, complete, same, missed, bad = [], 0, 0, 0, 0
+    counts, complete, singular, same, missed, bad = [], 0, 0, 0, 0, 0
     for (T, v), s in zip(problems, sets):
         counts.append(len(s))
         complete += s.complete
         bad += sum(not (success(robot, fk, T, a) and a[k] == v) for a in s.q)
+        if s.singular:  # a continuum meets the target there: the search's points scatter along it
+            singular += 1
+            continue
         found = dense_search(robot, T, name, v, search_starts, rng)
         same += same_set(list(s.q), found)
         missed += any(not any(np.abs(_wrapped(f - a)).max() < APART for a in s.q) for f in found)
-    return (float(np.median(times)) * 1e6, float(np.mean(counts)), complete / n, same, missed, bad)
+    return (float(np.median(times)) * 1e6, float(np.mean(counts)), complete / n, singular, same, missed, bad)
 
 
 def main():
@@ -161,13 +165,14 @@ def main():
     print(f"{'ur5':8} {'-':13} {'none locked, numeric starts':30} {100 * ok / n:7.1f}% {np.mean(iters):9.2f} "
           f"{np.median(times) * 1e6:10.1f}")
     print(f"\nik_all(T, free={{joint: v}}), N = {n}; dense search: {starts} locked random starts per problem")
-    print(f"{'robot':8} {'free':13} {'median us':>10} {'answers':>8} {'complete':>9} {'same set':>9} "
-          f"{'missed':>7} {'bad':>4}")
+    print(f"{'robot':8} {'free':13} {'median us':>10} {'answers':>8} {'complete':>9} {'singular':>8} "
+          f"{'same set':>10} {'missed':>7} {'bad':>4}")
     for name, joint in CASES:
         robot = robots[name]
         fk = dh_fk_factory(ROOT / "robots" / f"{name}.yaml")
-        t, c, comp, same, missed, bad = ik_all_row(robot, fk, joint, n, starts)
-        print(f"{name:8} {joint:13} {t:10.1f} {c:8.2f} {100 * comp:8.1f}% {same:4d}/{n:<4d} {missed:7d} {bad:4d}")
+        t, c, comp, sing, same, missed, bad = ik_all_row(robot, fk, joint, n, starts)
+        print(f"{name:8} {joint:13} {t:10.1f} {c:8.2f} {100 * comp:8.1f}% {sing:8d} {same:5d}/{n - sing:<4d} "
+              f"{missed:7d} {bad:4d}")
 
 
 if __name__ == "__main__":

@@ -275,7 +275,7 @@ def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, ac
     r.aparams[5] = 0.0 if family is None else 1.0
     lower, upper, continuous = robot.lower.copy(), robot.upper.copy(), robot.continuous.copy()
     continuous[j] = False
-    parts, singular, complete = [], False, family is not None and len(values) == 1
+    parts, singular, complete, used = [], False, family is not None and len(values) == 1, False
     for v in values:
         lower[j] = upper[j] = v
         start = r.q0.copy()
@@ -286,12 +286,13 @@ def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, ac
         else:  # complete: every branch of an exact family listed, none singular, the family holds at v
             q, meta, summary, holds = call_free(robot, _call, r, *limits, start, j, float(v))
             complete = complete and holds and summary[0] == 1.0
+            used = used or summary[5] == 1.0  # not for a position-only target: sampled starts
         parts.append((q, meta))
         singular = singular or summary[1] == 1.0
     # one value: the compiled call sorted its set already; several: the union, sorted again
     q, meta = parts[0] if len(parts) == 1 else _merged_sets(robot, parts, q0 is not None, r.q0, code, r.metric_w)
     q, meta = _filtered(robot, q, meta, accept)
-    method = f"free_joint:{name}" + ("" if family is None else f":closed_form:{family}")
+    method = f"free_joint:{name}" + (f":closed_form:{family}" if used else "")
     return AllSolutions(q, meta, complete=bool(complete), singular=bool(singular), method=method)
 
 

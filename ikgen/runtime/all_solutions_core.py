@@ -80,16 +80,27 @@ def _same(a, b, n, revolute, tol):
 
 
 @numba.njit(cache=True)
-def _singular(J, m, n, work):
-    """Does J (m, n) with m == n lose rank? Gaussian elimination with full pivoting on a copy in
-    work (n * n): the smallest pivot against the largest entry. Redundant arms: never."""
-    if m != n:
+def _singular(J, m, n, work, lower, upper):
+    """Does J (m, n) lose rank in the columns of the joints that move (a locked joint, lower ==
+    upper, is left out), when they are m? Gaussian elimination with full pivoting on a copy in work
+    (m * m): the smallest pivot against the largest entry. Redundant arms (more moving joints than
+    task rows): never."""
+    free = 0
+    for c in range(n):
+        if lower[c] != upper[c]:
+            free += 1
+    if free != m:
         return False
+    n = m
     big = 0.0
     for r in range(n):
-        for c in range(n):
-            work[r * n + c] = J[r, c]
+        k = 0
+        for c in range(J.shape[1]):
+            if lower[c] == upper[c]:
+                continue
+            work[r * n + k] = J[r, c]
             big = max(big, abs(J[r, c]))
+            k += 1
     if big == 0.0:
         return True
     for k in range(n):
@@ -294,7 +305,7 @@ def all_solutions(solve, closed_form_all, arm, target, q0, params, params_full, 
         candidates += 1
         solve(target, start, p, ip, spare, ws, hist, lower, upper, continuous)
         if info[0] == CONVERGED:  # J: the loop's last evaluation, at the answer it confirmed
-            s = _singular(J, m, n, work)
+            s = _singular(J, m, n, work, lower, upper)
             singular = singular or s
             count = _keep(spare, info, exact, s, base, base_meta, count, n, revolute, same_tol)
             missed = k == starts

@@ -176,15 +176,16 @@ def test_ik_all_with_a_free_joint_is_every_answer(name, joint, kind):
         if trial < 35:
             assert s.complete or s.singular
             assert _covered([q], s.q)  # the drawn configuration is among them
+        rest = [i for i in range(7) if i != k]
+        near_singular = any(np.linalg.cond(robot.jacobian(a)[:, rest]) > 1e8 for a in s.q)
+        assert s.singular or not near_singular  # ik_all flags the locked chain's singularity
+        if s.singular:  # a continuum meets the target within tol: the search's points scatter along it
+            continue
         found = _search(robot, T, joint, v, 400, rng)
         if not (len(found) == len(s) and _covered(found, s.q)):
             found = _distinct(found + _search(robot, T, joint, v, 4000, rng))
-        # near a singularity the search's converged points scatter around an answer (~1e-3 rad):
-        # they are not missed answers, and there the counts are not compared
         assert _covered(found, s.q, APART), "the search found an answer ik_all lacks"
-        rest = [i for i in range(7) if i != k]
-        if not (s.singular or any(np.linalg.cond(robot.jacobian(a)[:, rest]) > 1e6 for a in s.q)):
-            assert len(found) == len(s) and _covered(found, s.q), (trial, len(found), len(s))
+        assert len(found) == len(s) and _covered(found, s.q), (trial, len(found), len(s))
         answers += len(s)
         empty += len(s) == 0
     assert answers > 100 and empty < 50
@@ -292,3 +293,15 @@ def test_a_plain_solve_of_a_7dof_arm_converges_with_or_without_the_closed_form_s
         zero += r.iterations == 0
         assert robot.ik(T, q0, closed_form=False).converged
     assert zero >= 5  # the start at q0's value of the start joint is often an answer already
+
+
+@pytest.mark.slow
+def test_a_position_only_target_with_a_free_joint_is_sampled():
+    """The closed form needs the full pose: a position target falls back to sampled starts."""
+    robot = _module("panda").robot
+    q = robot.random_q(np.random.default_rng(21))
+    T = panda_fk(q)
+    s = robot.ik_all(T[:3, 3], free={"panda_joint7": float(q[6])}, attempts=16)
+    assert s.method == "free_joint:panda_joint7" and not s.complete and len(s) >= 1
+    for a in s.q:
+        assert a[6] == q[6] and np.linalg.norm(panda_fk(a)[:3, 3] - T[:3, 3]) < 1e-9

@@ -143,7 +143,10 @@ def test_limits_are_checked_for_rest_and_locked():
     params, iparams = IKOptions(rest=inside, locked={"panda_joint7": 0.3}, max_step=0.5).to_arrays(6, robot)
     assert iparams[7] == codes.SEC_REST | codes.SEC_LOCKED | codes.SEC_MAX_STEP
     assert params[10 + 7 + 6] == 1.0 and params[10 + 14 + 6] == 0.3  # the lock mask and value of joint 7
-    assert not iparams[6] & codes.AID_CLOSED_FORM  # the closed form's answers would move the locked joint
+    # panda_joint7 has a free-joint closed form (the other six joints' family): its start is kept
+    assert iparams[6] & codes.AID_CLOSED_FORM
+    for locked in ({"panda_joint1": 0.3}, {"panda_joint7": 0.3, "panda_joint6": 1.0}):  # no family / two joints
+        assert not IKOptions(locked=locked).to_arrays(6, robot)[1][6] & codes.AID_CLOSED_FORM
 
 
 def test_new_options_from_many_threads(planar2r):

@@ -10,8 +10,8 @@ bound once (the loop's own cost, as a control loop calls it):
   numeric starts      the same with closed_form=False (the locked solve without the free-joint form)
 Success: position error < 1e-9 m and rotation angle < 1e-9 rad by the independent FK, within the
 limits, the locked joint exactly v. Reported: success, mean iterations, median time per call (us).
-The UR5's robot.solver(tol=1e-10, closed_form=False) (numeric starts only) in the same run is the
-reference.
+The UR5's robot.solver(tol=1e-10, closed_form=False) (numeric starts only) is the reference; all
+these rows are timed interleaved (each problem index solved by every row in turn).
 
 ik_all(T, free={name: v}), v = q[k] of each draw: median time per call (us), answers per call, the share marked
 complete, and completeness against the dense search: per problem, S random starts within the
@@ -72,28 +72,46 @@ def dense_search(robot, T, name, v, starts, rng):
     return distinct(good)
 
 
-def ik_rows(robot, fk, name, n, v=LOCKED_VALUE):
-    """(label, success, mean iterations, median us) of the two starts, timed interleaved (each
-    problem solved by both, in alternating order, so that load drift hits both alike)."""
+def _problems(robot, fk, n, k=None, v=LOCKED_VALUE):
+    """(targets, starts): FK of draws within the limits (joint k at v), and independent starts."""
     rng = np.random.default_rng(0)
-    k = robot.joint_names.index(name)
     qs = np.array([robot.random_q(rng) for _ in range(n)])
-    qs[:, k] = v
-    targets = np.array([fk(q) for q in qs])
-    starts = np.array([robot.random_q(rng) for _ in range(n)])
-    labels = ("closed-form start", "numeric starts")
-    solvers = [robot.solver(tol=1e-10, locked={name: v}), robot.solver(tol=1e-10, locked={name: v}, closed_form=False)]
-    for solver in solvers:
-        solver(targets[0], starts[0])  # compiled before timing
-    ok, iters, times = [0, 0], [[], []], [[], []]
+    if k is not None:
+        qs[:, k] = v
+    return np.array([fk(q) for q in qs]), np.array([robot.random_q(rng) for _ in range(n)])
+
+
+def ik_table(robots, n, v=LOCKED_VALUE):
+    """Rows (robot, joint, start, success, mean iterations, median us): each locked case with the
+    closed-form start and with numeric starts only, and the UR5 with numeric starts only, all
+    timed interleaved (problem i of every row, in an order rotating with i, so that load drift
+    hits every row alike)."""
+    rows = []
+    for name, joint in CASES:
+        robot, fk = robots[name]
+        k = robot.joint_names.index(joint)
+        targets, starts = _problems(robot, fk, n, k, v)
+        for label, extra in (("closed-form start", {}), ("numeric starts", {"closed_form": False})):
+            solver = robot.solver(tol=1e-10, locked={joint: v}, **extra)
+            rows.append([name, joint, label, robot, fk, solver, targets, starts, k])
+    ur5, fk = robots["ur5"]
+    targets, starts = _problems(ur5, fk, n)
+    rows.append(["ur5", "-", "none locked, numeric starts", ur5, fk, ur5.solver(tol=1e-10, closed_form=False),
+                 targets, starts, None])
+    for row in rows:
+        row[5](row[6][0], row[7][0])  # compiled before timing
+    stats = [([], [], [0]) for _ in rows]
     for i in range(n):
-        for j in ((0, 1) if i % 2 == 0 else (1, 0)):
+        for j in range(len(rows)):
+            r = (i + j) % len(rows)
+            name, joint, label, robot, fk, solver, targets, starts, k = rows[r]
             t = time.perf_counter()
-            res = solvers[j](targets[i], starts[i])
-            times[j].append(time.perf_counter() - t)
-            ok[j] += success(robot, fk, targets[i], res.q) and res.q[k] == v
-            iters[j].append(res.iterations)
-    return [(labels[j], ok[j] / n, float(np.mean(iters[j])), float(np.median(times[j])) * 1e6) for j in (0, 1)]
+            res = solver(targets[i], starts[i])
+            stats[r][0].append(time.perf_counter() - t)
+            stats[r][1].append(res.iterations)
+            stats[r][2][0] += success(robot, fk, targets[i], res.q) and (k is None or res.q[k] == v)
+    return [(row[0], row[1], row[2], st[2][0] / n, float(np.mean(st[1])), float(np.median(st[0])) * 1e6)
+            for row, st in zip(rows, stats)]
 
 
 def ik_all_row(robot, fk, name, n, search_starts):
@@ -140,36 +158,19 @@ def main():
     print(f"ik with one joint locked at {LOCKED_VALUE} (options bound once)")
     print(f"{'robot':8} {'locked':13} {'start':30} {'success':>8} {'mean iter':>9} {'median us':>10}")
     robots = {}
-    for name, joint in CASES:
-        robot = robots.setdefault(name, ikgen.load(str(ROOT / "robots" / f"{name}.yaml")))
+    for name in ("panda", "iiwa14", "ur5"):
+        robot = ikgen.load(str(ROOT / "robots" / f"{name}.yaml"))
         fk = dh_fk_factory(ROOT / "robots" / f"{name}.yaml")
         q = robot.random_q(np.random.default_rng(5))
         assert np.abs(fk(q) - robot.fk(q)).max() < 1e-12, "the numpy DH FK disagrees with the robot's"
-        for label, s, it, t in ik_rows(robot, fk, joint, n):
-            print(f"{name:8} {joint:13} {label:30} {100 * s:7.1f}% {it:9.2f} {t:10.1f}")
-    ur5 = ikgen.load(str(ROOT / "robots" / "ur5.yaml"))
-    fk = dh_fk_factory(ROOT / "robots" / "ur5.yaml")
-    rng = np.random.default_rng(0)
-    qs = [ur5.random_q(rng) for _ in range(n)]
-    starts_ur5 = [ur5.random_q(rng) for _ in range(n)]
-    solver = ur5.solver(tol=1e-10, closed_form=False)
-    solver(fk(qs[0]), starts_ur5[0])
-    ok, iters, times = 0, [], []
-    for q, q0 in zip(qs, starts_ur5):
-        T = fk(q)
-        t = time.perf_counter()
-        res = solver(T, q0)
-        times.append(time.perf_counter() - t)
-        ok += success(ur5, fk, T, res.q)
-        iters.append(res.iterations)
-    print(f"{'ur5':8} {'-':13} {'none locked, numeric starts':30} {100 * ok / n:7.1f}% {np.mean(iters):9.2f} "
-          f"{np.median(times) * 1e6:10.1f}")
+        robots[name] = (robot, fk)
+    for name, joint, label, ok, it, t in ik_table(robots, n):
+        print(f"{name:8} {joint:13} {label:30} {100 * ok:7.1f}% {it:9.2f} {t:10.1f}")
     print(f"\nik_all(T, free={{joint: v}}), N = {n}; dense search: {starts} locked random starts per problem")
     print(f"{'robot':8} {'free':13} {'median us':>10} {'answers':>8} {'complete':>9} {'singular':>8} "
           f"{'same set':>10} {'missed':>7} {'bad':>4}")
     for name, joint in CASES:
-        robot = robots[name]
-        fk = dh_fk_factory(ROOT / "robots" / f"{name}.yaml")
+        robot, fk = robots[name]
         t, c, comp, sing, same, missed, bad = ik_all_row(robot, fk, joint, n, starts)
         print(f"{name:8} {joint:13} {t:10.1f} {c:8.2f} {100 * comp:8.1f}% {sing:8d} {same:5d}/{n - sing:<4d} "
               f"{missed:7d} {bad:4d}")

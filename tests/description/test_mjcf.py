@@ -228,3 +228,14 @@ def test_actuators_muscles_keyframes_and_geom_wrapping_tendons_do_not_stop_the_c
     tied.write_text(path.read_text().replace("<actuator>", '<equality><tendon tendon1="cable"/></equality><actuator>'))
     with pytest.raises(ikgen.errors.DescriptionError, match="ties site 's1' on the chain"):
         ikgen.read_spec(tied, tip="s2")
+
+
+@pytest.mark.parametrize("path", sorted({v[1] for v in VENDORED}))
+def test_every_vendored_menagerie_file_has_its_licence_beside_it(path):
+    folder = os.path.dirname(path)
+    with open(os.path.join(folder, "LICENSE"), encoding="utf-8") as fh:
+        text = fh.read()
+    assert "Redistribution and use" in text or "Apache License" in text
+    with open(os.path.join(ROOT, "robots", "mjcf", "NOTICE.md"), encoding="utf-8") as fh:
+        notice = fh.read()
+    assert os.path.basename(folder) + "/LICENSE" in notice

@@ -50,7 +50,37 @@ lock_pair.__name__ = "NAME=VALUE"
 NEGATIVE_NUMBER = re.compile(r"^-(\d|\.\d|\(|pi\b|(sin|cos|tan|asin|acos|atan|atan2|sqrt|exp|log)\()")
 
 
-def add_chain_flags(parser, base_help="URDF: base link", tip_help="URDF: tip link") -> None:
-    """--base / --tip: the links that delimit the chain of a URDF file."""
+BASE_HELP = "URDF/MJCF: the chain's base link or body (default: the root / the world body)"
+TIP_HELP = "URDF/MJCF: the chain's tip link, body or MJCF site (default: the only leaf)"
+XACRO_WARNING = """--allow-xacro RUNS THE PYTHON CODE IN THE XACRO FILE (xacro evaluates ${...} expressions and can
+read other files): use it only for files you trust. Without it a .xacro file is refused."""
+
+
+def add_chain_flags(parser, base_help=BASE_HELP, tip_help=TIP_HELP) -> None:
+    """--base / --tip (the links or bodies that delimit the chain of a URDF or MJCF file) and the
+    opt-in xacro flags --allow-xacro / --xacro-arg."""
     parser.add_argument("--base", metavar="LINK", help=base_help)
     parser.add_argument("--tip", metavar="LINK", help=tip_help)
+    parser.add_argument("--allow-xacro", action="store_true",
+                        help="render .xacro files (THIS RUNS THE PYTHON CODE IN THEM) in a child process, then read "
+                             "the URDF")
+    parser.add_argument("--xacro-arg", action="append", default=[], metavar="NAME:=VALUE",
+                        help="an argument for the xacro files (repeatable); needs --allow-xacro")
+
+
+def source_flags(args) -> dict:
+    """The keyword arguments of ikgen.load / cached_module / build that the chain flags give,
+    checked: --xacro-arg without --allow-xacro is refused."""
+    from ikgen.errors import IkgenError
+
+    if args.xacro_arg and not args.allow_xacro:
+        raise IkgenError("--xacro-arg: given without --allow-xacro; rendering a xacro file runs its code, so it "
+                         "needs --allow-xacro")
+    return {"base": args.base, "tip": args.tip, "allow_xacro": args.allow_xacro, "xacro_args": tuple(args.xacro_arg)}
+
+
+def load_robot(args):
+    """ikgen.load of args.file with the chain flags."""
+    import ikgen
+
+    return ikgen.load(args.file, **source_flags(args))

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from ikgen.cli.args import add_chain_flags, integer
+from ikgen.cli.args import add_chain_flags, integer, load_robot
 from ikgen.errors import IkgenError
 
 EPILOG = """samples configurations uniformly within the joint limits (sample i from block i // 4096 of the
@@ -20,7 +20,7 @@ example:
 def add_parser(sub) -> None:
     p = sub.add_parser("dataset", help="write IK training pairs (q, pose)", epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    p.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf, .xml URDF or MJCF, .xacro with --allow-xacro), rd:NAME, or generated module (.py)")
     p.add_argument("--samples", type=integer, required=True, metavar="N", help="pairs to write")
     p.add_argument("--out", required=True, metavar="PATH", help="the Zarr store to write (.zarr)")
     p.add_argument("--ik-verified", action="store_true", help="re-solve each pose by IK from a random start")
@@ -34,14 +34,13 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    import ikgen
     from ikgen.progress import Progress
     from ikgen.reach.pairs import dataset
 
     folder = os.path.dirname(os.path.abspath(args.out))
     if not os.path.isdir(folder):
         raise IkgenError(f"--out {args.out}: folder {folder} does not exist")
-    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    robot = load_robot(args)
     with Progress("dataset", enabled=not args.quiet) as progress:
         local = args.workers is None and args.scheduler is None
         dataset(robot, args.samples, args.out, seed=args.seed, ik_verified=args.ik_verified, chunk=args.chunk,

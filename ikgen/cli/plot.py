@@ -5,7 +5,7 @@ import argparse
 
 import ikgen
 from ikgen._text import short_repr
-from ikgen.cli.args import add_chain_flags, integer, number
+from ikgen.cli.args import add_chain_flags, integer, load_robot, number
 from ikgen.runtime.options import check_seed
 
 MAX_SAMPLES = 10_000_000  # a workspace picture needs thousands; more is a typo (and minutes of sampling)
@@ -28,7 +28,7 @@ example:
 def add_parsers(sub) -> None:
     pl = sub.add_parser("plot", help="draw one configuration", epilog=EPILOG_PLOT,
                         formatter_class=argparse.RawDescriptionHelpFormatter)
-    pl.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    pl.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf, .xml URDF or MJCF, .xacro with --allow-xacro), rd:NAME, or generated module (.py)")
     pl.add_argument("--q", nargs="+", type=number, required=True, metavar="Q", help="joint values (rad or m)")
     pl.add_argument("--target", nargs="+", type=number, metavar="V", help="also draw this target")
     pl.add_argument("--out", required=True, metavar="FIG", help="output picture (.png, .svg, .pdf)")
@@ -36,7 +36,7 @@ def add_parsers(sub) -> None:
 
     w = sub.add_parser("workspace", help="scatter the reachable tool positions", epilog=EPILOG_WORKSPACE,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    w.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    w.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf, .xml URDF or MJCF, .xacro with --allow-xacro), rd:NAME, or generated module (.py)")
     w.add_argument("--out", required=True, metavar="FIG", help="output picture (.png, .svg, .pdf)")
     w.add_argument("--samples", type=integer, default=2000, metavar="N", help="configurations to draw (default 2000)")
     w.add_argument("--seed", type=integer, default=0, help="seed of the sampling (default 0)")
@@ -48,7 +48,7 @@ def run_plot(args) -> int:
     from ikgen import plot
 
     plot.check_path(args.out)
-    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    robot = load_robot(args)
     if len(args.q) != robot.dof:
         raise ikgen.SolverInputError(f"--q: robot '{robot.name}' has {robot.dof} joints {robot.joint_names}, "
                                      f"found {len(args.q)} values")
@@ -72,7 +72,7 @@ def run_workspace(args) -> int:
     if args.samples > MAX_SAMPLES:
         raise ikgen.SolverInputError(f"--samples: at most {MAX_SAMPLES} configurations, found {short_repr(args.samples)}")
     seed = check_seed(args.seed, "--seed") % 2**64  # numpy's seeds are unsigned: -1 is 2**64 - 1, as in solve
-    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    robot = load_robot(args)
     with Progress("sampling", enabled=not args.quiet) as progress:
         fig = plot.workspace_figure(robot, n=args.samples, seed=seed, progress=progress)
     plot.save(fig, args.out)

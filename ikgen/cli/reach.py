@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from ikgen.cli.args import add_chain_flags, integer, number
+from ikgen.cli.args import add_chain_flags, integer, load_robot, number
 from ikgen.errors import IkgenError
 
 EPILOG = """computes, per voxel of a box around the arm and per tool orientation of a fixed set (a
@@ -25,7 +25,7 @@ examples:
 def add_parser(sub) -> None:
     p = sub.add_parser("reach", help="compute a reachability map", epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    p.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf, .xml URDF or MJCF, .xacro with --allow-xacro), rd:NAME, or generated module (.py)")
     p.add_argument("--resolution", type=number, required=True, metavar="M", help="voxel size (m), e.g. 0.05")
     p.add_argument("--orientations", type=integer, default=64, metavar="K", help="orientations per voxel (default 64)")
     p.add_argument("--out", required=True, metavar="PATH", help="the map: a Zarr store (.zarr) or, with "
@@ -52,7 +52,6 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    import ikgen
     from ikgen.progress import Progress
     from ikgen.reach import MAP_OPTIONS
     from ikgen.reach import run as runs
@@ -72,7 +71,7 @@ def run(args) -> int:
     if not os.path.isdir(folder):
         raise IkgenError(f"--out {out}: folder {folder} does not exist")
     budget = MAP_OPTIONS.replace(max_restarts=bounded_int("--max-restarts", args.max_restarts, 0, 100_000))
-    robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+    robot = load_robot(args)
     show = not args.quiet
     with Progress("reach", enabled=show) as progress:
         rmap = runs.map(robot, resolution=args.resolution, orientations=args.orientations,

@@ -6,7 +6,7 @@ import argparse
 import json
 
 import ikgen
-from ikgen.cli.args import add_chain_flags, integer, lock_pair, number
+from ikgen.cli.args import add_chain_flags, integer, load_robot, lock_pair, number
 from ikgen.runtime.options import check_attempts
 
 EPILOG = """targets:
@@ -51,7 +51,7 @@ FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts"
 def add_parser(sub) -> None:
     s = sub.add_parser("solve", help="solve one IK problem", epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    s.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    s.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf, .xml URDF or MJCF, .xacro with --allow-xacro), rd:NAME, or generated module (.py)")
     s.add_argument("--target", nargs="+", type=number, metavar="V", help="target task values")
     s.add_argument("--quat", nargs=4, type=number, metavar=("X", "Y", "Z", "W"), help="orientation, (x, y, z, w)")
     s.add_argument("--quat-wxyz", nargs=4, type=number, metavar=("W", "X", "Y", "Z"),
@@ -150,7 +150,7 @@ def run(args) -> int:
 
         robot = load_compiled(args)
     else:
-        robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+        robot = load_robot(args)
     try:
         target = target_from_args(robot, args)
         if args.all:

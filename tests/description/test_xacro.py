@@ -76,3 +76,17 @@ def test_cli_refuses_without_flag_and_builds_with_it(tmp_path):
     assert (out / "xarm.py").exists()
     help_text = run_cli("build", "--help").stdout
     assert "RUNS THE PYTHON CODE" in help_text
+
+
+@pytest.mark.slow
+def test_every_command_that_reads_a_robot_file_takes_the_opt_in(tmp_path):
+    env = {"IKGEN_CACHE_DIR": str(tmp_path / "cache")}
+    for command in ("solve", "plot", "workspace", "reach", "dataset", "compile"):
+        help_text = run_cli(command, "--help").stdout
+        assert "--allow-xacro" in help_text and "RUNS THE PYTHON CODE" in help_text, command
+    solve = ("solve", ARM, "--target", "0.4", "0.3", "0.1", "--json")
+    assert_one_line_error(run_cli(*solve, env=env), contains=("--allow-xacro",))
+    assert not (tmp_path / "cache" / "xacro").exists()
+    proc = run_cli(*solve, "--allow-xacro", "--xacro-arg", "length:=0.3", env=env)
+    assert proc.returncode in (0, 1), proc.stderr  # the target may be out of reach: no bad-input exit
+    assert '"q"' in proc.stdout

@@ -28,6 +28,8 @@ _may_share_memory = np.may_share_memory
 _empty = np.empty
 _F64 = np.dtype(np.float64)  # builtin dtypes are singletons: an identity test is the cheapest check
 _VECTOR_STRIDES = (8,)  # a float64 array with these strides is 1-D and C-contiguous
+# out.flags.carray: C-contiguous, aligned and writeable in one attribute (each ``out.flags`` read
+# builds a flags object); an array that fails it goes to check_out, which says what is wrong
 
 
 def check_apart(q, out, what: str = "out") -> None:
@@ -70,10 +72,10 @@ class Kinematics:
             while running:
                 robot.fk_into(read_joints(), T)
         """
-        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._fk_shape
-                and out.flags.c_contiguous and out.flags.writeable):
+        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._fk_shape and out.flags.carray):
             check_out(out, self._fk_shape, "out")
-        check_apart(q, out)
+        if out is q or out.base is not None or getattr(q, "base", None) is not None:  # may overlap
+            check_apart(q, out)
         try:
             if not (type(q) is _ndarray and q.dtype is _F64 and q.strides == _VECTOR_STRIDES and q.shape == self._q_shape
                     and self._fk_if_finite(q, out)):
@@ -102,10 +104,10 @@ class Kinematics:
     def jacobian_into(self, q, out) -> np.ndarray:
         """jacobian(q) written into ``out`` (a writeable C-contiguous float64 (m, n) array), which is
         returned: nothing is allocated (see :meth:`fk_into`)."""
-        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._jac_shape
-                and out.flags.c_contiguous and out.flags.writeable):
+        if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._jac_shape and out.flags.carray):
             check_out(out, self._jac_shape, "out")
-        check_apart(q, out)
+        if out is q or out.base is not None or getattr(q, "base", None) is not None:  # may overlap
+            check_apart(q, out)
         try:
             if not (type(q) is _ndarray and q.dtype is _F64 and q.strides == _VECTOR_STRIDES and q.shape == self._q_shape
                     and self._jacobian_if_finite(q, out)):

@@ -24,7 +24,8 @@ preallocated arrays, through numba's dispatcher and as its compiled entry point,
 compiled entry point of `module.solve_at` that the facade calls (the same solve, the work arrays
 passed by address); on the peers' robots the facade over the compiled twin of `ikgen compile`,
 unless --no-compiled; robot.ik_batch throughput), each peer that imports (roboticstoolbox ik_LM
-tight and single-start, pytracik, ikpy, a pinocchio damped-least-squares loop), and two
+tight and single-start, pytracik, ikpy, a pinocchio damped-least-squares loop; on the MJCF robots
+ur5e_mjcf and panda_mjcf only pinocchio, which reads the same MJCF file), and two
 naive baselines written here: sympy.lambdify FK + Jacobian with a numpy LM loop, and a central
 finite-difference Jacobian of the generated FK with the same numpy loop.
 
@@ -60,6 +61,12 @@ PEER_ROBOTS = {
     "panda_urdf": ("robots/urdf/panda.urdf", "panda_link0", "panda_link8"),
     "planar2r": (None, "base", "tip"),  # URDF written at run time (unit links about z)
 }
+# MJCF robots and the file, base body and tip body/site the peers read: of the peers only
+# pinocchio reads MJCF (pin.buildModelFromMJCF), the others are reported as skipped
+MJCF_PEER_ROBOTS = {
+    "ur5e_mjcf": ("robots/mjcf/universal_robots_ur5e/ur5e.xml", "base", "wrist_3_link"),
+    "panda_mjcf": ("robots/mjcf/franka_emika_panda/panda_nohand.xml", "link0", "attachment_site"),
+}
 
 PLANAR2R_URDF = """<?xml version="1.0"?>
 <robot name="planar2r">
@@ -84,6 +91,12 @@ PLANAR2R_URDF = """<?xml version="1.0"?>
 
 class Unavailable(Exception):
     """A solver that cannot run here (not installed, not applicable); the message says why."""
+
+
+def urdf_only(ctx, who):
+    """Unavailable on an MJCF robot: the peer reads URDF only."""
+    if ctx.get("mjcf"):
+        raise Unavailable(f"{who} reads URDF, not MJCF")
 
 
 # -- problems and the independent check --------------------------------------------------------------
@@ -312,6 +325,7 @@ class RtbLM:
             from roboticstoolbox.models.URDF.URDFRobot import URDF_file
         except Exception as exc:  # noqa: BLE001 - any import failure means "not available"
             raise Unavailable(f"roboticstoolbox not importable: {exc!r}") from None
+        urdf_only(ctx, "roboticstoolbox")
         self.robot, self.ctx = robot, ctx
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
@@ -346,6 +360,7 @@ class TracIK:
             import pytracik
         except Exception as exc:  # noqa: BLE001
             raise Unavailable(f"pytracik not importable: {exc!r}") from None
+        urdf_only(ctx, "pytracik")
         self.pytracik = pytracik
         self.robot, self.ctx = robot, ctx
         with open(ctx["urdf"], encoding="utf-8") as fh:
@@ -405,6 +420,7 @@ class Ikpy:
             import ikpy.chain
         except Exception as exc:  # noqa: BLE001
             raise Unavailable(f"ikpy not importable: {exc!r}") from None
+        urdf_only(ctx, "ikpy")
         self.robot, self.ctx = robot, ctx
         path = urdf_path_to(ctx["urdf"], ctx["base"], ctx["tip"])
         with warnings.catch_warnings():
@@ -440,17 +456,31 @@ class Ikpy:
         return np.asarray(q)[self.mask], None
 
 
-def pinocchio_chain(pin, urdf, base, tip, dof, text=None):
+def pinocchio_chain(pin, urdf, base, tip, dof, text=None, mjcf=None):
     """pinocchio's model of the URDF (a file, or its text) with every joint off the base -> tip
-    path locked at neutral (e.g. the Panda's fingers); Unavailable unless it has dof joints."""
-    model = pin.buildModelFromXML(text) if text is not None else pin.buildModelFromUrdf(urdf)
-    keep = set(urdf_path_to(urdf, base, tip)[1::2])
+    path locked at neutral (e.g. the Panda's fingers), or of an MJCF file (pinocchio's own MJCF
+    parser; frames for bodies and sites); Unavailable unless it has dof joints."""
+    if mjcf is not None:
+        model = pin.buildModelFromMJCF(mjcf)
+        keep = _mjcf_chain_joints(model, tip)
+    else:
+        model = pin.buildModelFromXML(text) if text is not None else pin.buildModelFromUrdf(urdf)
+        keep = set(urdf_path_to(urdf, base, tip)[1::2])
     lock = [model.getJointId(model.names[i]) for i in range(1, model.njoints) if model.names[i] not in keep]
     if lock:
         model = pin.buildReducedModel(model, lock, pin.neutral(model))
     if model.nq != dof:
         raise Unavailable(f"pinocchio model has nq={model.nq}, ikgen {dof}")
     return model
+
+
+def _mjcf_chain_joints(model, tip):
+    """The names of the joints from pinocchio's root to the tip frame."""
+    joint, names = model.frames[model.getFrameId(tip)].parentJoint, set()
+    while joint > 0:
+        names.add(model.names[joint])
+        joint = model.parents[joint]
+    return names
 
 
 class PinocchioDLS:
@@ -464,7 +494,7 @@ class PinocchioDLS:
         except Exception as exc:  # noqa: BLE001
             raise Unavailable(f"pinocchio not importable: {exc!r}") from None
         self.pin, self.robot, self.ctx = pin, robot, ctx
-        model = pinocchio_chain(pin, ctx["urdf"], ctx["base"], ctx["tip"], robot.dof)
+        model = pinocchio_chain(pin, ctx["urdf"], ctx["base"], ctx["tip"], robot.dof, mjcf=ctx.get("mjcf"))
         self.model, self.data = model, model.createData()
         self.fid = model.getFrameId(ctx["tip"])
         pin.framesForwardKinematics(model, self.data, pin.neutral(model))
@@ -803,6 +833,10 @@ def main(argv=None):
             urdf, base, tip = PEER_ROBOTS[name]
             ctx.update(urdf=str(ROOT / urdf) if urdf else planar_urdf, base=base, tip=tip)
             solvers += [RtbLM, RtbLMSingle, TracIK, TracIK1ms, Ikpy, PinocchioDLS, PinocchioDLSClamp]
+        if name in MJCF_PEER_ROBOTS and not args.skip_peers:
+            mjcf, base, tip = MJCF_PEER_ROBOTS[name]
+            ctx.update(urdf=None, mjcf=str(ROOT / mjcf), base=base, tip=tip)
+            solvers += [RtbLM, TracIK, Ikpy, PinocchioDLS, PinocchioDLSClamp]
         if name in PEER_ROBOTS and not args.no_compiled:
             solvers.insert(6, IkgenTwin)
         if not args.skip_baselines:
@@ -867,7 +901,9 @@ def main(argv=None):
                 "(column 1e-5), or both < 1e-9 (column 1e-9), and within the joint limits, from the tight pass (a "
                 "second figure: the interleaved pass differed); times per single call, failures included, after "
                 "warm-up.")
-    report.line("- peers load the URDFs by path (robots/urdf/, the stripped copies of example-robot-data's files); "
+    report.line("- peers load the URDFs by path (robots/urdf/, the stripped copies of example-robot-data's files), "
+                "and on the MJCF robots the MJCF file by path (pinocchio's own parser, pin.buildModelFromMJCF: "
+                "the other peers read URDF only); "
                 "planar 2R peers use a 2-joint URDF written by the script (unit links about z); their FK is checked "
                 "against ikgen's before timing. pytracik is given the full pose for the planar 2R (it cannot mask "
                 "orientation); its quaternion is computed outside the timed call.")

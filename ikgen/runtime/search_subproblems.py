@@ -20,37 +20,12 @@ import math
 
 import numba
 
+# the vector helpers are the closed forms' (one home); re-exported for the search modules
+from ikgen.runtime.subproblems import add, cross, dot, neg, scale, sub
+from ikgen.runtime.subproblems import rot as rot_cs
+from ikgen.runtime.subproblems import sp1 as sp1_cs
+
 _NAN = math.nan
-
-
-@numba.njit(cache=True)
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@numba.njit(cache=True)
-def cross(a, b):
-    return a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
-
-
-@numba.njit(cache=True)
-def add(a, b):
-    return a[0] + b[0], a[1] + b[1], a[2] + b[2]
-
-
-@numba.njit(cache=True)
-def sub(a, b):
-    return a[0] - b[0], a[1] - b[1], a[2] - b[2]
-
-
-@numba.njit(cache=True)
-def scale(s, a):
-    return s * a[0], s * a[1], s * a[2]
-
-
-@numba.njit(cache=True)
-def neg(a):
-    return -a[0], -a[1], -a[2]
 
 
 @numba.njit(cache=True)
@@ -61,17 +36,15 @@ def norm(a):
 @numba.njit(cache=True)
 def rot(k, t, p):
     """rot(k, t) p for the unit axis k (Rodrigues)."""
-    c, s = math.cos(t), math.sin(t)
-    kp = (1.0 - c) * dot(k, p)
-    x = cross(k, p)
-    return (c * p[0] + s * x[0] + kp * k[0], c * p[1] + s * x[1] + kp * k[1], c * p[2] + s * x[2] + kp * k[2])
+    return rot_cs(k, math.cos(t), math.sin(t), p)
 
 
 @numba.njit(cache=True)
 def sp1(p, q, k):
     """The angle t in (-pi, pi] that best turns p onto q about the unit axis k (exact when the
-    parts of p and q normal to k have one length)."""
-    return math.atan2(dot(k, cross(p, q)), dot(p, q) - dot(k, p) * dot(k, q))
+    parts of p and q normal to k have one length): subproblems.sp1 as an angle."""
+    c, s = sp1_cs(k, p, q)
+    return math.atan2(s, c)
 
 
 # ---------------------------------------------------------------- polynomial roots

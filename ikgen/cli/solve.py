@@ -194,13 +194,24 @@ def _with_flag(exc, args) -> ikgen.SolverInputError:
     return ikgen.SolverInputError(f"{flag}: {rest}" if sep and flag else str(exc))
 
 
+BRANCH_NAMES = ("shoulder", "elbow", "wrist")
+
+
 def _print_all(robot, solutions, as_json) -> int:
+    branches = solutions.branches  # (k, 3) shoulder, elbow, wrist signs where the closed form names them
     if as_json:
+        rows = [s.to_dict() for s in solutions]
+        if branches is not None:
+            for row, b in zip(rows, branches):
+                row["branch"] = dict(zip(BRANCH_NAMES, (int(x) for x in b)))
         print(json.dumps({"joint_names": list(robot.joint_names), "count": len(solutions),
-                          "solutions": [s.to_dict() for s in solutions]}))
+                          "complete": bool(solutions.complete), "method": solutions.method, "solutions": rows}))
     else:
-        print(f"{robot.name}: {len(solutions)} distinct solution(s)")
+        print(f"{robot.name}: {len(solutions)} distinct solution(s)"
+              + (" (the complete set)" if solutions.complete else ""))
         for i, s in enumerate(solutions):
+            label = "" if branches is None else "   " + " ".join(
+                f"{n}{'+' if x > 0 else '-'}" for n, x in zip(BRANCH_NAMES, branches[i]))
             print(f"  [{i}] " + "  ".join(f"{n}={v:.9g}" for n, v in zip(robot.joint_names, s.q))
-                  + f"   error {s.error:.2g}")
+                  + f"   error {s.error:.2g}" + label)
     return 0 if solutions else 1

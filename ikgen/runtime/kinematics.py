@@ -34,10 +34,27 @@ _VECTOR_STRIDES = (8,)  # a float64 array with these strides is 1-D and C-contig
 
 def check_apart(q, out, what: str = "out") -> None:
     """Refuse an output array that overlaps the input q: the kernels read q while they write out,
-    so the answer would be computed from half-overwritten joints. Arrays that are not views
-    (neither has a base) overlap only when they are the same object: two attribute reads."""
-    if out is q or ((out.base is not None or getattr(q, "base", None) is not None) and _may_share_memory(q, out)):
+    so the answer would be computed from half-overwritten joints. Called when ``_may_overlap``
+    cannot rule it out: the exact test (numpy's bounds check)."""
+    if out is q or _may_share_memory(q, out):
         raise SolverInputError(f"{what}: overlaps q (the kernel reads q while it writes {what}); pass a separate array")
+
+
+def _may_overlap(q, out) -> bool:
+    """False when q and out cannot share memory, by their owners alone: numpy gives a view of an
+    array the array that owns the memory as its base, so two arrays whose owners are different
+    ndarrays are apart. True (the exact test must run) when they have one owner or when an owner
+    is not an ndarray (a buffer object, as_strided's helper), where bases prove nothing; also
+    when q is not an ndarray at all (a memoryview of out converts to a view of it)."""
+    if type(q) is not _ndarray:
+        return True
+    q_base = q.base
+    out_base = out.base
+    if q_base is None and out_base is None:
+        return False  # two owners (q is out was tested first)
+    if (q_base is not None and type(q_base) is not _ndarray) or (out_base is not None and type(out_base) is not _ndarray):
+        return True
+    return (q if q_base is None else q_base) is (out if out_base is None else out_base)
 
 
 def _not_finite(robot, q, what: str) -> SolverInputError:
@@ -74,7 +91,7 @@ class Kinematics:
         """
         if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._fk_shape and out.flags.carray):
             check_out(out, self._fk_shape, "out")
-        if out is q or out.base is not None or getattr(q, "base", None) is not None:  # may overlap
+        if out is q or _may_overlap(q, out):
             check_apart(q, out)
         try:
             if not (type(q) is _ndarray and q.dtype is _F64 and q.strides == _VECTOR_STRIDES and q.shape == self._q_shape
@@ -106,7 +123,7 @@ class Kinematics:
         returned: nothing is allocated (see :meth:`fk_into`)."""
         if not (type(out) is _ndarray and out.dtype is _F64 and out.shape == self._jac_shape and out.flags.carray):
             check_out(out, self._jac_shape, "out")
-        if out is q or out.base is not None or getattr(q, "base", None) is not None:  # may overlap
+        if out is q or _may_overlap(q, out):
             check_apart(q, out)
         try:
             if not (type(q) is _ndarray and q.dtype is _F64 and q.strides == _VECTOR_STRIDES and q.shape == self._q_shape

@@ -104,6 +104,12 @@ def test_an_output_overlapping_q_is_refused_and_a_separate_one_is_exact(planar2r
     _refused(lambda: planar2r.jacobian_into(square[0], square), "out")
     out = planar2r.fk_into(buffer[:2], buffer[2:])  # views of one buffer that do not overlap: fine
     assert out.tolist() == [np.cos(0.3) + np.cos(0.7), np.sin(0.3) + np.sin(0.7)]
+    own = np.array([0.3, 0.4])
+    _refused(lambda: planar2r.fk_into(own[:], own), "out")  # a view of out itself
+    _refused(lambda: planar2r.fk_into(memoryview(own), own), "out")  # not an array, out's memory
+    _refused(lambda: planar2r.fk_into(np.lib.stride_tricks.as_strided(own), own), "out")
+    rows = np.array([[0.3, 0.4], [0.5, 0.6]])
+    assert planar2r.fk_into(rows[1], np.empty(2)).tolist() == planar2r.fk(rows[1]).tolist()  # apart: fine
 
 
 BAD_OPTIONS = [

@@ -5,14 +5,17 @@ from the robot file, not the generated kernels).
 Per robot (Panda, iiwa14): N problems, target = FK of a configuration drawn uniformly within the
 limits, q0 = a second draw, rest = mid-limits; robot.ik(target, q0, tol=1e-10) with
   plain            the defaults
-  rest             rest=mid-limits
+  rest             rest=mid-limits (the default: the pull inside the loop, no refinement)
+  rest, 20 evals   the same plus 20 FK + Jacobian evaluations of null-space refinement
   margin           limit_margin=True
   rest+margin      both
   locked           the last joint locked at its value in the drawn configuration (so the target
                    stays reachable)
 Success: position error < 1e-9 m and rotation angle < 1e-9 rad by the independent FK, within
 limits (and the locked joint exactly its value). Reported: success, median / mean distance
-|q - rest| (rad, 2-norm), median / mean smallest limit margin (rad), median solve time (us). The
+|q - rest| (rad, 2-norm), median / mean smallest limit margin (rad), median solve time (us) of a
+solver bound to the options (robot.solver(...), built before the timed call), the rows taking
+turns problem by problem. The
 UR5's plain median with closed_form=False (numeric starts) is the 6-DOF reference. Last, the
 cost of the accept hook on the Panda: the median ik time when accept refuses the first k answers
 (k = 0, 1, 3), against plain ik.
@@ -84,33 +87,40 @@ def margin(robot, q):
 
 
 def run(robot, fk, n, configs):
+    """Rows (label, success, |q-rest| median / mean, margin median / mean, median us) of the
+    configs on the same n problems. Each timed call is a solver bound to its options beforehand
+    (robot.solver: what a control loop calls), and the configs take turns on every problem, so
+    a change of the machine's load falls on all rows alike."""
     rng = np.random.default_rng(0)
     qs = np.array([robot.random_q(rng) for _ in range(n)])
     targets = np.array([fk(q) for q in qs])
     starts = np.array([robot.random_q(rng) for _ in range(n)])
     rest = 0.5 * (robot.lower + robot.upper)
-    rows = []
-    for label, make in configs:
-        ok, dist, marg, times = 0, [], [], []
-        for k in range(n):
+    stats = {label: ([], [], [], []) for label, _ in configs}  # success, distance, margin, time
+    for k in range(n):
+        for label, make in configs:
             kw = make(robot, qs[k], rest)
+            solver = robot.solver(tol=1e-10, **kw)
+            solver(targets[k], starts[k])  # a new options object's first call packs it: not timed
             t = time.perf_counter()
-            res = robot.ik(targets[k], starts[k], tol=1e-10, **kw)
-            times.append(time.perf_counter() - t)
+            res = solver(targets[k], starts[k])
+            elapsed = time.perf_counter() - t
             good = success(robot, fk, targets[k], res.q)
             if "locked" in kw:
                 good = good and all(res.q[robot.joint_names.index(j)] == v for j, v in kw["locked"].items())
-            ok += good
+            ok, dist, marg, times = stats[label]
+            ok.append(good)
             dist.append(np.linalg.norm(res.q - rest))
             marg.append(margin(robot, res.q))
-        rows.append((label, ok / n, np.median(dist), np.mean(dist), np.median(marg), np.mean(marg),
-                     np.median(times) * 1e6))
-    return rows
+            times.append(elapsed)
+    return [(label, np.mean(ok), np.median(dist), np.mean(dist), np.median(marg), np.mean(marg),
+             np.median(times) * 1e6) for label, (ok, dist, marg, times) in stats.items()]
 
 
 CONFIGS = [
     ("plain", lambda r, q, rest: {}),
     ("rest", lambda r, q, rest: {"rest": rest}),
+    ("rest, 20 refinement evals", lambda r, q, rest: {"rest": rest, "secondary_evals": 20}),
     ("margin", lambda r, q, rest: {"limit_margin": True}),
     ("rest+margin", lambda r, q, rest: {"rest": rest, "limit_margin": True}),
     ("locked (last joint)", lambda r, q, rest: {"locked": {r.joint_names[-1]: float(q[-1])}}),
@@ -154,7 +164,8 @@ def main():
     if "--accept-only" in sys.argv:
         accept_cost(min(n, 300))
         return
-    print(f"N = {n} problems per row; success by independent numpy DH FK at {TOL:g}; times: median per ik call")
+    print(f"N = {n} problems per row; success by independent numpy DH FK at {TOL:g}; times: median per call of "
+          "a solver bound to the options (robot.solver), the rows taking turns on each problem")
     print(f"{'robot':8} {'options':20} {'success':>8} {'|q-rest| med':>12} {'mean':>6} {'margin med':>10} "
           f"{'mean':>6} {'median us':>10} {'x plain':>8}")
     for name in ("panda", "iiwa14"):

@@ -82,7 +82,7 @@ def choice_values(options, robot) -> np.ndarray:
     rest = check_rest(robot, options.rest) if options.rest is not None else np.zeros(n)
     mask, values = check_locked(robot, options.locked) if options.locked else (np.zeros(n), np.zeros(n))
     tail = [options.rest_weight if options.rest is not None else 0.0, 1.0 if options.limit_margin else 0.0,
-            options.max_step or 0.0, float(options.secondary_evals)]
+            options.max_step or 0.0, float(options.resolved_secondary_evals)]
     return np.concatenate([rest, mask, values, tail])
 
 

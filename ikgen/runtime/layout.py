@@ -22,6 +22,7 @@ def scratch_size(n: int, m: int) -> int:
     """float64 entries of the ``scratch`` buffer of ``loop.solve`` for n joints and an m-row task:
     q, dq, best q, gradient, reciprocal pivots, the last q (n each), error (m), J^T W J (n x n), the factored
     matrix (k x k) and a right-hand side (2k) with k = max(m, n), a 3x3 work matrix, the stall window,
-    the distances of the start table's rows to the target, the closed-form answers compared."""
+    the distances of the start table's rows to the target, the closed-form answers compared, the
+    secondary objective's descent direction (n)."""
     k = max(m, n)
-    return 6 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW + START_TABLE_ROWS + CLOSED_FORM_WORK
+    return 6 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW + START_TABLE_ROWS + CLOSED_FORM_WORK + n

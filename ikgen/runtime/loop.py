@@ -63,6 +63,7 @@ from ikgen.runtime.codes import (
     REJECTED,
     SEC_LOCKED,
     SEC_MAX_STEP,
+    SEC_REST,
     SEC_SECONDARY,
     SEC_SKIP,
     SINGULAR,
@@ -71,7 +72,7 @@ from ikgen.runtime.codes import (
 )
 from ikgen.runtime.joint_space import project, rand, rng_state, within_limits
 from ikgen.runtime.layout import CLOSED_FORM_WORK, LOOP_FASTMATH, STALL_WINDOW, START_TABLE_ROWS
-from ikgen.runtime.secondary import apply_lock, largest_move, refine
+from ikgen.runtime.secondary import apply_lock, cost_and_step, largest_move, refine
 from ikgen.runtime.starts import finite_start, inputs_valid, next_nearest, start_from_closed_form
 from ikgen.runtime.steps import LAMBDA_MAX, LAMBDA_MIN, damped_solve, limited_step, newton_step, normal_equations
 
@@ -97,6 +98,14 @@ fkj = residual = rank = closed_form_start = None
 n = m = 0
 wraps = table_q = table_f = closed_form_geometry = None
 rot_weight = table_near = 0.0
+
+
+# The pull toward a rest posture (measured on the Panda and iiwa, docs/redundancy.md): it acts
+# while the error is above PULL_UNTIL (near the answer it would keep the iterations drifting along
+# the self-motion and delay convergence) and in the first PULL_RESTARTS starts only (the later
+# ones run plain, so the pull costs no success)
+PULL_UNTIL = 1e-3
+PULL_RESTARTS = 3
 
 
 def solve(lower, upper, continuous, hold, target, q0, params, iparams, F, J, scratch, q_out, info, hist):
@@ -168,12 +177,20 @@ def solve(lower, upper, continuous, hold, target, q0, params, iparams, F, J, scr
     dist = scratch[o:o + START_TABLE_ROWS]  # of the start table's rows to the target
     o += START_TABLE_ROWS
     answers = scratch[o:o + CLOSED_FORM_WORK]  # the closed-form starts compared (closed_form.py)
+    o += CLOSED_FORM_WORK
+    bias = scratch[o:o + n]  # the pull toward the rest posture: -grad of its cost at q
     rng = rng_state(iparams[3])
     lock_mask = params[xo + n:xo + 2 * n]
     lock_value = params[xo + 2 * n:xo + 3 * n]
     locked = (flags & SEC_LOCKED) != 0
     max_move = params[xo + 3 * n + 2] if (flags & SEC_MAX_STEP) != 0 else 0.0
     skip = iparams[8] if (flags & SEC_SKIP) != 0 else 0
+    # rest: in the first starts every DLS step is damped toward the rest posture
+    # (steps.damped_solve), so the iterations drift toward it along the answers they approach, at
+    # no extra evaluation; the refinement after convergence (secondary_evals) can finish the job
+    pulled = method == DLS and (flags & SEC_REST) != 0
+    rest = params[xo:xo + n]
+    rest_weight = params[xo + 3 * n] if pulled else 0.0
     skipped = 0
     found_far = False
 
@@ -323,8 +340,11 @@ def solve(lower, upper, continuous, hold, target, q0, params, iparams, F, J, scr
             else:
                 E_prev = E
                 lam = max(lambda0 * damping_scale * 0.5 * E, LAMBDA_MIN * damping_unit)
+                pull = pulled and restarts < PULL_RESTARTS and not polishing and err > PULL_UNTIL
+                if pull:
+                    cost_and_step(q, n, lower, upper, continuous, rest, rest_weight, 0.0, lock_mask, locked, bias)
                 if not damped_solve(q, A, g, M, b, dq, dinv, lam, damping_unit, n, lower, upper, continuous, hold,
-                                    lock_mask, locked):
+                                    lock_mask, locked, bias, pull):
                     status = STALLED
                     break
                 if polishing:

@@ -143,6 +143,9 @@ def _frozen(value):
     return tuple(_frozen(v) for v in value) if isinstance(value, list) else value
 
 
+DEFAULT_SECONDARY_EVALS = 20  # the refinement's budget when limit_margin asks for it
+
+
 @dataclasses.dataclass(frozen=True, slots=True, kw_only=True)
 class IKOptions:
     """How to solve fk(q) = target. Every field is validated when the object is made, and each
@@ -174,12 +177,15 @@ class IKOptions:
 
     Which answer (``ikgen.runtime.choice``, docs/redundancy.md); checked against the robot when
     packed for it:
-    rest: None or (n,) a posture within the limits; once the task is met, null-space steps of the
-    Jacobian pull the answer toward it without leaving the task (the answer still meets tol).
+    rest: None or (n,) a posture within the limits: the DLS steps of the first starts are damped
+    toward it (they drift toward it along the answers they approach), and once the task is met
+    null-space steps of the Jacobian may pull the answer further toward it without leaving the
+    task (secondary_evals; the answer still meets tol).
     rest_weight: the weight of the rest term against the limit-margin term (> 0).
     limit_margin: the same null-space refinement keeps joints away from their limits (raises the
     smallest distance of a joint to a limit, relative to its range).
-    secondary_evals: the FK + Jacobian evaluations the refinement may use (0: none).
+    secondary_evals: the FK + Jacobian evaluations the null-space refinement may use (0: none);
+    None: 20 when limit_margin is set, else 0 (the pull inside the loop serves rest alone).
     locked: None or {joint name: value} (stored as a tuple of (name, value) pairs): those joints
     are fixed at exactly that value (within their limits), the others solved; dls only.
     max_step: None or a bound (rad or m) on the largest single-joint move from q0 (continuous
@@ -203,7 +209,7 @@ class IKOptions:
     rest: tuple | None = None
     rest_weight: float = 1.0
     limit_margin: bool = False
-    secondary_evals: int = 20
+    secondary_evals: int | None = None
     locked: tuple | None = None
     max_step: float | None = None
     _hash: int = dataclasses.field(init=False, repr=False, compare=False)
@@ -222,7 +228,7 @@ class IKOptions:
             set_field(self, "timeout", positive_real("timeout", self.timeout, "a positive number of seconds or None"))
         for name in ("max_iter", "max_restarts", "attempt_iter", "secondary_evals"):
             value = getattr(self, name)
-            if value is not None or name in ("attempt_iter", "secondary_evals"):
+            if value is not None or name == "attempt_iter":
                 set_field(self, name, bounded_int(name, value, 0, MAX_ITER))
         max_iter, max_restarts = self.resolved_max_iter, self.resolved_max_restarts
         set_field(self, "seed", check_seed(self.seed))
@@ -268,6 +274,14 @@ class IKOptions:
     def resolved_max_restarts(self) -> int:
         """max_restarts, or the method's default when it is None."""
         return DEFAULT_MAX_RESTARTS.get(self.method, 0) if self.max_restarts is None else self.max_restarts
+
+    @property
+    def resolved_secondary_evals(self) -> int:
+        """secondary_evals, or its default when it is None: 20 with limit_margin (the margin is
+        lowered by the refinement only), else 0 (rest is pulled toward inside the loop)."""
+        if self.secondary_evals is not None:
+            return self.secondary_evals
+        return DEFAULT_SECONDARY_EVALS if self.limit_margin else 0
 
     def as_dict(self) -> dict:
         """The fields as keyword arguments (``IKOptions(**o.as_dict()) == o``)."""

@@ -79,7 +79,8 @@ def normal_equations(J, e, weights, A, g, row, m, n):
 
 
 @numba.njit(inline="always")  # per iteration: inlined into the bound loop (as a call it measured slower)
-def damped_solve(q, A, g, M, rhs, dq, dinv, lam, scale, n, lower, upper, continuous, hold, lock_mask, locked):
+def damped_solve(q, A, g, M, rhs, dq, dinv, lam, scale, n, lower, upper, continuous, hold, lock_mask, locked, bias,
+                 biased):
     """dq solving (A + lam I) dq = g (Levenberg-Marquardt), raising lam (x10, at least
     1e-12 scale) while the factorisation fails (J singular at a tiny error); False when even
     lam = LAMBDA_MAX * scale fails. M (n, n) is scratch, rhs: (2n,) scratch.
@@ -88,7 +89,12 @@ def damped_solve(q, A, g, M, rhs, dq, dinv, lam, scale, n, lower, upper, continu
     (its row and column dropped, dq_i = 0): a step there would only be clamped back, and the
     other joints would not make up for it. This active set lets limited 7-joint arms converge
     from far; robots whose joints all turn a full circle or more pass hold=False. With
-    ``locked``, the joints with lock_mask > 0 are held the same way, always (dq_i = 0 exactly)."""
+    ``locked``, the joints with lock_mask > 0 are held the same way, always (dq_i = 0 exactly).
+
+    With ``biased``, (A + lam I) dq = g + lam bias: the damping pulls the step toward ``bias``
+    (the descent direction of the rest posture's cost) instead of toward 0, i.e. dq minimises
+    |J dq - e|_W^2 + lam |dq - bias|^2. Along directions the task does not see (the Jacobian's null
+    space) the step is the bias itself; along those it sees, the task's step, as before."""
     held = rhs[n:2 * n]  # 1.0 for a held joint
     any_held = False
     for i in range(n if (hold or locked) else 0):  # hold: a compile-time constant of the robot
@@ -101,7 +107,7 @@ def damped_solve(q, A, g, M, rhs, dq, dinv, lam, scale, n, lower, upper, continu
             for j in range(i):
                 M[i, j] = A[i, j]
             M[i, i] = A[i, i] + lam
-            rhs[i] = g[i]
+            rhs[i] = g[i] + lam * bias[i] if biased else g[i]
         if any_held:
             for i in range(n):
                 if held[i] > 0.0:

@@ -271,7 +271,8 @@ class IkgenRawAt(IkgenRaw):
         if dispatcher is None:
             raise Unavailable("this generated module has no solve_at")
         self.iparams = np.ascontiguousarray(self.iparams)
-        self.at = (self.params.ctypes.data, self.iparams.ctypes.data, self.ws.ctypes.data)
+        self.at = (self.params.ctypes.data, self.params.shape[0], self.iparams.ctypes.data, self.iparams.shape[0],
+                   self.ws.ctypes.data)
         args = (ctx["targets"][0], ctx["starts"][0], self.q_out) + self.at
         dispatcher(*args)
         overloads = getattr(dispatcher, "overloads", None)
@@ -281,8 +282,8 @@ class IkgenRawAt(IkgenRaw):
         self.solve_at = compiled.entry_point
 
     def call(self, target, q0):
-        params_at, iparams_at, ws_at = self.at
-        return self.solve_at(target, q0, self.q_out, params_at, iparams_at, ws_at)
+        params_at, params_size, iparams_at, iparams_size, ws_at = self.at
+        return self.solve_at(target, q0, self.q_out, params_at, params_size, iparams_at, iparams_size, ws_at)
 
 
 def _pose_quat(R):

@@ -64,9 +64,11 @@ def rows_for(name, module, base, new, targets, starts, qs):
             "raw compiled entry `solve_into` (7 arrays)": lambda t, q: into7(t, q, params, iparams, q_out, ws, hist)}
     if hasattr(module, "solve_at"):
         pa, ia, wa = params.ctypes.data, iparams.ctypes.data, ws.ctypes.data
-        module.solve_at(targets[0], starts[0], q_out, pa, ia, wa)
-        at = compiled_entry(module.solve_at, (targets[0], starts[0], q_out, pa, ia, wa))
-        rows["raw compiled entry `solve_at` (3 arrays, 3 addresses)"] = lambda t, q: at(t, q, q_out, pa, ia, wa)
+        sizes = (params.shape[0], iparams.shape[0])
+        module.solve_at(targets[0], starts[0], q_out, pa, sizes[0], ia, sizes[1], wa)
+        at = compiled_entry(module.solve_at, (targets[0], starts[0], q_out, pa, sizes[0], ia, sizes[1], wa))
+        rows["raw compiled entry `solve_at` (3 arrays, 3 addresses, 2 sizes)"] = (
+            lambda t, q: at(t, q, q_out, pa, sizes[0], ia, sizes[1], wa))
     s_base, s_new = base.solver(opts), new.solver(opts)
     for tag, robot, solver in (("base", base, s_base), ("this", new, s_new)):
         rows[f"{tag}: `solver.into(target, q0, q_out)`"] = lambda t, q, s=solver: s.into(t, q, q_out)

@@ -3,7 +3,7 @@
 # Source: robots/gen3_mjcf.yaml
 # Regenerate: ikgen build robots/gen3_mjcf.yaml
 # format: 2 | source-sha256: 17dc4fa44e61d42ee955bf91403011bc7e3e4d7fc23d0175d7eb30ac0308a1f2 | runtime-sha256: cc63e1fa6e3ba90463ed55a141f63f31d85abedb127c18b1d71a54a9c5bf9062
-# file-sha256: 8e069d7f691ccf7fb6b1026ea61d4e8c272cf1f25892cd37895ce85fed3313fd
+# file-sha256: b2a8ffbbb83026badfbc62a6e3aec7a5535e4f7c46086ca8cbbb744fff97e10d
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'gen3_mjcf': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4)."""
 import math
@@ -877,13 +877,14 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
 # ~100 ns to unbox (numba wraps it in a reference-counted record and takes the GIL to release it),
 # an int a few ns, so solve_at takes the caller's own work arrays by address.
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})
-def solve_at(target, q0, q_out, params_at, iparams_at, ws_at):
+def solve_at(target, q0, q_out, params_at, params_size, iparams_at, iparams_size, ws_at):
     """solve_into(target, q0, params, iparams, q_out, ws, hist with no rows), with params
-    (float64[4 + 6]), iparams (int64[7]) and ws (float64[WORKSPACE_SIZE]) given by the
-    data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process); returns the status code (ws[0])."""
+    (float64[params_size], at least 4 + 6), iparams (int64[iparams_size], at least 7) and
+    ws (float64[WORKSPACE_SIZE]) given by the data addresses of C-contiguous arrays of those sizes
+    that the caller keeps alive (unchecked: another address or size crashes the process);
+    returns the status code (ws[0])."""
     ws = _floats_at(ws_at, WORKSPACE_SIZE)
-    solve_into(target, q0, _floats_at(params_at, 4 + 6), _ints_at(iparams_at, 7), q_out, ws,
+    solve_into(target, q0, _floats_at(params_at, params_size), _ints_at(iparams_at, iparams_size), q_out, ws,
                _floats_at(ws_at, (0, 7 + 1)))
     return int(ws[0])
 

@@ -3,7 +3,7 @@
 # Source: robots/planar2r.yaml
 # Regenerate: ikgen build robots/planar2r.yaml
 # format: 2 | source-sha256: 12a3b59670efd0d5d71f2771a8b83fb8b900fcce55c1bc835dc608799816640f | runtime-sha256: cc63e1fa6e3ba90463ed55a141f63f31d85abedb127c18b1d71a54a9c5bf9062
-# file-sha256: 5aeebf82068c516d9f44f44ac26710998901fb886ac3f0078ea0adcdaecf1d8d
+# file-sha256: a4b25a13fc2a729de931ce9af841c9caa05fc217bd96e15f245f0ff4a46b4f80
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'planar2r': 2 revolute joint(s); task = (x, y)."""
 import math
@@ -434,13 +434,14 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
 # ~100 ns to unbox (numba wraps it in a reference-counted record and takes the GIL to release it),
 # an int a few ns, so solve_at takes the caller's own work arrays by address.
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})
-def solve_at(target, q0, q_out, params_at, iparams_at, ws_at):
+def solve_at(target, q0, q_out, params_at, params_size, iparams_at, iparams_size, ws_at):
     """solve_into(target, q0, params, iparams, q_out, ws, hist with no rows), with params
-    (float64[4 + 2]), iparams (int64[7]) and ws (float64[WORKSPACE_SIZE]) given by the
-    data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process); returns the status code (ws[0])."""
+    (float64[params_size], at least 4 + 2), iparams (int64[iparams_size], at least 7) and
+    ws (float64[WORKSPACE_SIZE]) given by the data addresses of C-contiguous arrays of those sizes
+    that the caller keeps alive (unchecked: another address or size crashes the process);
+    returns the status code (ws[0])."""
     ws = _floats_at(ws_at, WORKSPACE_SIZE)
-    solve_into(target, q0, _floats_at(params_at, 4 + 2), _ints_at(iparams_at, 7), q_out, ws,
+    solve_into(target, q0, _floats_at(params_at, params_size), _ints_at(iparams_at, iparams_size), q_out, ws,
                _floats_at(ws_at, (0, 2 + 1)))
     return int(ws[0])
 

@@ -3,7 +3,7 @@
 # Source: robots/planar3r.yaml
 # Regenerate: ikgen build robots/planar3r.yaml
 # format: 2 | source-sha256: cb84712e19809b6150b54c33afa8f0101016a08ab4dd331a2d09a5ee594bc798 | runtime-sha256: cc63e1fa6e3ba90463ed55a141f63f31d85abedb127c18b1d71a54a9c5bf9062
-# file-sha256: 63b44eba2cfef5bbb474111a19a389fab2d93f7696b8e7a43d576c5b136368ba
+# file-sha256: e37046cb03c37a4d92112a0641ff9a3b2ee55d0ce293c4c5f0b91c480cc0e020
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'planar3r': 3 revolute joint(s); task = (x, y)."""
 import math
@@ -454,13 +454,14 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
 # ~100 ns to unbox (numba wraps it in a reference-counted record and takes the GIL to release it),
 # an int a few ns, so solve_at takes the caller's own work arrays by address.
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})
-def solve_at(target, q0, q_out, params_at, iparams_at, ws_at):
+def solve_at(target, q0, q_out, params_at, params_size, iparams_at, iparams_size, ws_at):
     """solve_into(target, q0, params, iparams, q_out, ws, hist with no rows), with params
-    (float64[4 + 2]), iparams (int64[7]) and ws (float64[WORKSPACE_SIZE]) given by the
-    data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process); returns the status code (ws[0])."""
+    (float64[params_size], at least 4 + 2), iparams (int64[iparams_size], at least 7) and
+    ws (float64[WORKSPACE_SIZE]) given by the data addresses of C-contiguous arrays of those sizes
+    that the caller keeps alive (unchecked: another address or size crashes the process);
+    returns the status code (ws[0])."""
     ws = _floats_at(ws_at, WORKSPACE_SIZE)
-    solve_into(target, q0, _floats_at(params_at, 4 + 2), _ints_at(iparams_at, 7), q_out, ws,
+    solve_into(target, q0, _floats_at(params_at, params_size), _ints_at(iparams_at, iparams_size), q_out, ws,
                _floats_at(ws_at, (0, 3 + 1)))
     return int(ws[0])
 

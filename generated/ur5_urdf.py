@@ -3,7 +3,7 @@
 # Source: robots/ur5_urdf.yaml
 # Regenerate: ikgen build robots/ur5_urdf.yaml
 # format: 2 | source-sha256: 854f4d4124e3e31959f92cf2e0976971f85c75013daf44dca1fb6dabfc3896ab | runtime-sha256: cc63e1fa6e3ba90463ed55a141f63f31d85abedb127c18b1d71a54a9c5bf9062
-# file-sha256: 63b29e10e65b4868ee62f8c18f693d31e1c84dac5916da2ee05030d1f8ff047f
+# file-sha256: 0a8c1807ffdb81b221aaef6f75b46d91d3b93dd3e02196a3ef083471e5a33fbc
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'ur5_urdf': 6 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4)."""
 import math
@@ -767,13 +767,14 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
 # ~100 ns to unbox (numba wraps it in a reference-counted record and takes the GIL to release it),
 # an int a few ns, so solve_at takes the caller's own work arrays by address.
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})
-def solve_at(target, q0, q_out, params_at, iparams_at, ws_at):
+def solve_at(target, q0, q_out, params_at, params_size, iparams_at, iparams_size, ws_at):
     """solve_into(target, q0, params, iparams, q_out, ws, hist with no rows), with params
-    (float64[4 + 6]), iparams (int64[7]) and ws (float64[WORKSPACE_SIZE]) given by the
-    data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process); returns the status code (ws[0])."""
+    (float64[params_size], at least 4 + 6), iparams (int64[iparams_size], at least 7) and
+    ws (float64[WORKSPACE_SIZE]) given by the data addresses of C-contiguous arrays of those sizes
+    that the caller keeps alive (unchecked: another address or size crashes the process);
+    returns the status code (ws[0])."""
     ws = _floats_at(ws_at, WORKSPACE_SIZE)
-    solve_into(target, q0, _floats_at(params_at, 4 + 6), _ints_at(iparams_at, 7), q_out, ws,
+    solve_into(target, q0, _floats_at(params_at, params_size), _ints_at(iparams_at, iparams_size), q_out, ws,
                _floats_at(ws_at, (0, 6 + 1)))
     return int(ws[0])
 

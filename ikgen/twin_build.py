@@ -53,7 +53,7 @@ def _signatures(task):
         "poses_ok": "b1(f8[:,:,::1])",
         "first_outside": "i8(f8[:,::1], f8[::1], f8[::1], b1[::1])",
         # the facade's entry points (generated modules have them; see Robot)
-        "solve_at": f"i8({value}, f8[::1], f8[::1], i8, i8, i8)",
+        "solve_at": f"i8({value}, f8[::1], f8[::1], i8, i8, i8, i8, i8)",
         "fk_if_finite": f"b1(f8[::1], {value})",
         "jacobian_if_finite": "b1(f8[::1], f8[:,::1])",
     }
@@ -92,8 +92,8 @@ def _exports(module):
 
     solve_at_, fk_if_finite_, jacobian_if_finite_ = module.solve_at, module.fk_if_finite, module.jacobian_if_finite
 
-    def solve_at(target, q0, q_out, params_at, iparams_at, ws_at):
-        return solve_at_(target, q0, q_out, params_at, iparams_at, ws_at)
+    def solve_at(target, q0, q_out, params_at, params_size, iparams_at, iparams_size, ws_at):
+        return solve_at_(target, q0, q_out, params_at, params_size, iparams_at, iparams_size, ws_at)
 
     def fk_if_finite(q, out):
         return fk_if_finite_(q, out)

@@ -133,13 +133,14 @@ def solve_into(target, q0, params, iparams, q_out, ws, hist):
 # ~100 ns to unbox (numba wraps it in a reference-counted record and takes the GIL to release it),
 # an int a few ns, so solve_at takes the caller's own work arrays by address.
 @numba.njit(cache=True, fastmath={"reassoc", "contract"})
-def solve_at(target, q0, q_out, params_at, iparams_at, ws_at):
+def solve_at(target, q0, q_out, params_at, params_size, iparams_at, iparams_size, ws_at):
     """solve_into(target, q0, params, iparams, q_out, ws, hist with no rows), with params
-    (float64[4 + $task_dim]), iparams (int64[7]) and ws (float64[WORKSPACE_SIZE]) given by the
-    data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process); returns the status code (ws[0])."""
+    (float64[params_size], at least 4 + $task_dim), iparams (int64[iparams_size], at least 7) and
+    ws (float64[WORKSPACE_SIZE]) given by the data addresses of C-contiguous arrays of those sizes
+    that the caller keeps alive (unchecked: another address or size crashes the process);
+    returns the status code (ws[0])."""
     ws = _floats_at(ws_at, WORKSPACE_SIZE)
-    solve_into(target, q0, _floats_at(params_at, 4 + $task_dim), _ints_at(iparams_at, 7), q_out, ws,
+    solve_into(target, q0, _floats_at(params_at, params_size), _ints_at(iparams_at, iparams_size), q_out, ws,
                _floats_at(ws_at, (0, $dof + 1)))
     return int(ws[0])
 

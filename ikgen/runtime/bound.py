@@ -152,7 +152,7 @@ class Solver:
     """
 
     __slots__ = ("robot", "options", "params", "iparams", "history", "_solve", "_first", "_solve_at", "_first_at",
-                 "_packed", "_params_at", "_iparams_at", "_pool", "_new", "_with_target", "_target_strides",
+                 "_packed", "_params_at", "_iparams_at", "_params_size", "_iparams_size", "_pool", "_new", "_with_target", "_target_strides",
                  "_q_shape", "_dof", "_q0", "_rows", "_no_history")
 
     def __init__(self, robot, options, params, iparams, *, solve, solve_at=None, workspaces, new_workspace,
@@ -172,6 +172,7 @@ class Solver:
         params, iparams = np.ascontiguousarray(params), np.ascontiguousarray(iparams, dtype=np.int64)
         self._packed = (params, iparams)
         self._params_at, self._iparams_at = params.ctypes.data, iparams.ctypes.data
+        self._params_size, self._iparams_size = params.shape[0], iparams.shape[0]
         self._rows = int(iparams[1] + iparams[2] + 1)  # history rows: every iterate and each start
         self._pool = workspaces
         self._new = new_workspace
@@ -184,10 +185,6 @@ class Solver:
         self._first = solve
         self._solve = _entry_or(solve, self._first_solve)
         self._first_at = solve_at
-        # solve_at views params as (4 + m,) and iparams as (7,): options that pack more (the answer
-        # choice: rest, locked, max_step, ...) go through solve_into with the whole arrays
-        if params.shape[0] != 4 + robot.task_dim or iparams.shape[0] != 7:
-            solve_at = None
         self._solve_at = None if solve_at is None else _entry_or(solve_at, self._first_solve_at)
 
     def __repr__(self):
@@ -213,8 +210,12 @@ class Solver:
     def _run(self, target_arr, q0_arr, params, q_out, buffers, hist):
         """The status code of one solve in the work space ``buffers`` (the compiled call)."""
         if hist is None and self._solve_at is not None:
-            params_at = self._params_at if params is self.params else np.ascontiguousarray(params).ctypes.data
-            return self._solve_at(target_arr, q0_arr, q_out, params_at, self._iparams_at, buffers[3])
+            if params is self.params:
+                return self._solve_at(target_arr, q0_arr, q_out, self._params_at, self._params_size, self._iparams_at,
+                                      self._iparams_size, buffers[3])
+            params = np.ascontiguousarray(params)  # kept alive by this name through the call
+            return self._solve_at(target_arr, q0_arr, q_out, params.ctypes.data, params.shape[0], self._iparams_at,
+                                  self._iparams_size, buffers[3])
         ws = buffers[0]
         self._solve(target_arr, q0_arr, params, self.iparams, q_out, ws, self._no_history if hist is None else hist)
         return int(ws[0])
@@ -244,7 +245,8 @@ class Solver:
         solve_at = self._solve_at
         try:
             if solve_at is not None and params is self.params and hist is None:
-                status = solve_at(target_arr, q0_arr, q_out, self._params_at, self._iparams_at, buffers[3])
+                status = solve_at(target_arr, q0_arr, q_out, self._params_at, self._params_size, self._iparams_at,
+                                  self._iparams_size, buffers[3])
             else:
                 status = self._run(target_arr, q0_arr, params, q_out, buffers, hist)
         except ValueError:  # an array of the wrong size, refused before anything was read
@@ -292,7 +294,8 @@ class Solver:
         solve_at = self._solve_at
         try:
             if solve_at is not None and params is self.params:
-                status = solve_at(target_arr, q0_arr, q_out, self._params_at, self._iparams_at, buffers[3])
+                status = solve_at(target_arr, q0_arr, q_out, self._params_at, self._params_size, self._iparams_at,
+                                  self._iparams_size, buffers[3])
             else:
                 status = self._run(target_arr, q0_arr, params, q_out, buffers, None)
         except ValueError:  # an array of the wrong size, refused before anything was read

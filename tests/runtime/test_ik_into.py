@@ -164,23 +164,28 @@ def test_fk_into_and_jacobian_into_write_what_fk_and_jacobian_return(name, reque
         robot.fk_into(np.full(robot.dof, np.nan), T)
 
 
-def test_the_facade_entry_answers_what_solve_into_answers(planar2r, rng):
-    """robot.ik goes through the module's solve_at (the solver's arrays by address); its answer
-    and info vector are those of the generated solve_into given the same arrays, bit for bit, and
-    fk / jacobian (through fk_if_finite / jacobian_if_finite) those of the plain kernels."""
+@pytest.mark.parametrize("choice", [{}, {"rest": (0.4, 1.2), "max_step": 3.0}], ids=["plain", "answer-choice"])
+def test_the_facade_entry_answers_what_solve_into_answers(planar2r, rng, choice):
+    """robot.ik goes through the module's solve_at (the solver's arrays by address, of any
+    length: the answer-choice options pack more); its answer and info vector are those of the
+    generated solve_into given the same arrays, bit for bit, and fk / jacobian (through
+    fk_if_finite / jacobian_if_finite) those of the plain kernels."""
     robot, module = planar2r, planar2r.module
-    solver = robot.solver(QUICK)
+    options = QUICK.replace(**choice)
+    solver = robot.solver(options)
     for target, q0 in _problems(robot, rng):
         res = solver(target, q0)
         assert robot._solve_at is not None and solver._solve_at is not None
-        target_arr, params, iparams = robot.prepare(target, options=QUICK)
+        target_arr, params, iparams = robot.prepare(target, options=options)
+        assert params.shape[0] > 4 + robot.task_dim if choice else params.shape[0] == 4 + robot.task_dim
         ws, q_out = np.full(module.WORKSPACE_SIZE, np.nan), np.full(robot.dof, np.nan)
         module.solve_into(target_arr, q0, params, iparams, q_out, ws, np.empty((0, robot.dof + 1)))
         assert res.q.tobytes() == q_out.tobytes()
         assert np.array(res._info).tobytes() == ws[:8].tobytes()
         ws_at = np.full(module.WORKSPACE_SIZE, np.nan)
         q_at = np.full(robot.dof, np.nan)
-        status = module.solve_at(target_arr, q0, q_at, params.ctypes.data, iparams.ctypes.data, ws_at.ctypes.data)
+        status = module.solve_at(target_arr, q0, q_at, params.ctypes.data, params.shape[0], iparams.ctypes.data,
+                                 iparams.shape[0], ws_at.ctypes.data)
         assert status == int(ws[0]) and q_at.tobytes() == q_out.tobytes() and ws_at[:8].tobytes() == ws[:8].tobytes()
         q = robot.random_q(rng)
         F, J = np.empty(robot.task_dim), np.empty((robot.task_dim, robot.dof))

@@ -32,6 +32,7 @@ from ikgen.runtime import codes as _codes
 from ikgen.runtime import lie as _lie
 from ikgen.runtime import loop as _loop
 from ikgen.runtime import robot as _robot
+from ikgen.runtime._numba_ext import bools_at as _bools_at
 from ikgen.runtime._numba_ext import floats_at as _floats_at
 from ikgen.runtime._numba_ext import ints_at as _ints_at
 from ikgen.runtime._numba_ext import view2d as _view2d
@@ -206,6 +207,19 @@ def _solve_within(target, q0, params, iparams, q_out, ws, hist, lower, upper, co
 
 
 @numba.njit(inline="always")
+def _confirm(target, q, params, iparams, ws):
+    """ik_all's check of a closed-form answer q within the limits: one evaluation and residual, as
+    the loop's first; returns the error, and when it meets tol ws[0:8] and J are as the loop leaves
+    them then."""
+    J = _view2d(ws, _J_AT, $task_dim, $dof)
+    F = $value_view
+    fk_jacobian(q, F, J)
+    err, pos, rot = $residual(F, target, iparams[4], J, ws[_SCRATCH_AT:_SCRATCH_AT + $task_dim],
+                              params[4:4 + $task_dim], _view2d(ws, _SCRATCH_AT + $task_dim, 3, 3))
+    return _all_solutions.confirmed(ws, params[0], err, pos, rot)
+
+
+@numba.njit(inline="always")
 def _all_shapes_ok(target, q0, lower, upper, continuous, params, params_full, ip_each, ip_full, aparams, metric_w, ws,
                    hist, raw_q, raw_exact, base, base_meta, q_out, meta, summary):
     return (_shapes_ok(target, q0, params, ip_each, q0, ws, hist) and ip_full.shape[0] >= 7
@@ -231,7 +245,7 @@ def all_into(target, q0, lower, upper, continuous, params, params_full, ip_each,
         summary[:8] = -1.0
         return -1
     return _all_solutions.all_solutions(
-        _solve_own_limits, $closed_form_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
+        _solve_own_limits, _confirm, $closed_form_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
                                                           CLOSED_FORM_GEOMETRY),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, $task_dim, $dof),
         ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
@@ -248,10 +262,33 @@ def all_locked_into(target, q0, lower, upper, continuous, params, params_full, i
         summary[:8] = -1.0
         return -1
     return _all_solutions.all_solutions(
-        _solve_within, _families.no_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
+        _solve_within, _confirm, _families.no_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
                                                         CLOSED_FORM_GEOMETRY),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, $task_dim, $dof),
         ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
+
+
+# all_into with its arrays passed by address (ikgen.runtime.all_solutions_core has the layout): the
+# call ik_all and robot.all_solver make, ints where all_into takes 20 arrays
+@numba.njit(cache=True)
+def all_at(target, q0, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
+    """all_into(target, q0, ...) with lower, upper, params, params_full, aparams, metric_w read from
+    the settings at settings_at, ip_each and ip_full from the int64 iparams at iparams_at, continuous
+    from the bool array at continuous_at and the buffers (base_rows and rows rows) from buffers_at:
+    data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
+    (unchecked: another address crashes the process). Returns all_into's count, or -2 when q0 is not
+    finite or not within the limits (nothing written)."""
+    lower, upper, params, params_full, aparams, metric_w = _all_solutions.settings_at(settings_at, $dof, $task_dim)
+    continuous = _bools_at(continuous_at, $dof)
+    if q0.shape[0] != $dof or not _all_solutions.q0_within(q0, $dof, lower, upper, continuous):
+        return -2
+    ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary = _all_solutions.buffers_at(
+        buffers_at, WORKSPACE_SIZE, $dof, base_rows, rows)
+    return all_into(target, q0, lower, upper, continuous, params, params_full,
+                    _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
+                    _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
+                    metric_w, ws, _floats_at(buffers_at, (0, $dof + 1)), raw_q, raw_exact, base, base_meta, q_out,
+                    meta, summary)
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).

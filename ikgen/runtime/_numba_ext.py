@@ -91,6 +91,11 @@ def ints_at(address, shape):
     return _view_at(address, shape, ctypes.c_int64)
 
 
+def bools_at(address, shape):
+    """floats_at for numpy bool arrays (one byte per entry)."""
+    return _view_at(address, shape, ctypes.c_bool)
+
+
 def _view_at(address, shape, ctype):
     shape = (shape,) if isinstance(shape, int) else tuple(shape)
     count = 1
@@ -114,6 +119,7 @@ def _pointer_intrinsic(dtype):
 
 _float_pointer = _pointer_intrinsic(types.float64)
 _int_pointer = _pointer_intrinsic(types.int64)
+_bool_pointer = _pointer_intrinsic(types.boolean)
 
 
 @overload(floats_at, inline="always")
@@ -127,4 +133,11 @@ def _floats_at_compiled(address, shape):
 def _ints_at_compiled(address, shape):
     if isinstance(address, types.Integer):
         return lambda address, shape: numba.carray(_int_pointer(address), shape)
+    return None
+
+
+@overload(bools_at, inline="always")
+def _bools_at_compiled(address, shape):
+    if isinstance(address, types.Integer):
+        return lambda address, shape: numba.carray(_bool_pointer(address), shape)
     return None

@@ -16,9 +16,10 @@ import numpy as np
 
 from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
-from ikgen.runtime.angles import wrap_angles
-from ikgen.runtime.branches import BRANCH_FUNCTIONS
 from ikgen.runtime import layout
+from ikgen.runtime.angles import wrap_angles
+from ikgen.runtime.bound import compiled_entry, describe_array, divides_by_zero, refusing_division_by_zero
+from ikgen.runtime.branches import BRANCH_FUNCTIONS
 from ikgen.runtime.inputs import start_array
 from ikgen.runtime.options import IKOptions, check_attempts, check_distinct_tol, keyword_items, merged, seed_rng
 from ikgen.runtime.results import AllSolutions
@@ -95,21 +96,19 @@ def _free_joints(robot, free, free_samples):
 
 
 class _Buffers:
-    """The arrays of one all_into call (a robot keeps a pool of them: one per call in flight)."""
+    """The arrays of one all_into call, views of one block (all_solutions_core's all_at layout, so
+    all_at takes the block's address); a robot keeps a pool of them: one per call in flight."""
 
-    __slots__ = ("rows", "ws", "raw_q", "raw_exact", "base", "base_meta", "q_out", "meta", "summary")
+    __slots__ = ("at", "base", "base_meta", "base_rows", "block", "meta", "q_out", "raw_exact", "raw_q", "rows",
+                 "summary", "ws")
 
     def __init__(self, robot, base_rows, rows):
-        n = robot.dof
-        self.rows = rows
-        self.ws = np.empty(robot.module.WORKSPACE_SIZE)
-        self.raw_q = np.empty((CLOSED_FORM_MAX_ANSWERS, n))
-        self.raw_exact = np.empty(CLOSED_FORM_MAX_ANSWERS)
-        self.base = np.empty((base_rows, n))
-        self.base_meta = np.empty((base_rows, 8))
-        self.q_out = np.empty((rows, n))
-        self.meta = np.empty((rows, 8))
-        self.summary = np.empty(_SUMMARY_EXTRA + 2 * n + max(n * n, 3 * n, 8))
+        n, ws_size = robot.dof, robot.module.WORKSPACE_SIZE
+        self.base_rows, self.rows = base_rows, rows
+        self.block = np.empty(layout.all_buffers_size(ws_size, n, base_rows, rows))
+        self.at = self.block.ctypes.data
+        (self.ws, self.raw_q, self.raw_exact, self.base, self.base_meta, self.q_out, self.meta,
+         self.summary) = layout.all_buffer_views(self.block, ws_size, n, base_rows, rows)
 
 
 def _take(robot, base_rows, rows):
@@ -118,8 +117,8 @@ def _take(robot, base_rows, rows):
         b = pool.pop()
     except IndexError:
         return _Buffers(robot, base_rows, rows)
-    if b.base.shape[0] < base_rows or b.rows < rows:
-        return _Buffers(robot, max(base_rows, b.base.shape[0]), max(rows, b.rows))
+    if b.base_rows < base_rows or b.rows < rows:
+        return _Buffers(robot, max(base_rows, b.base_rows), max(rows, b.rows))
     return b
 
 
@@ -242,9 +241,238 @@ def _filtered(robot, q, meta, accept):
     return q[keep], meta[keep]
 
 
+_ndarray = np.ndarray
+_F64 = np.dtype(np.float64)
+_VECTOR_STRIDES = (8,)
+_UNSET = object()
+
+
+class AllSolver:
+    """``robot.ik_all`` with its settings bound: ``robot.all_solver(attempts, metric=..., turns=...,
+    accept=..., distinct_tol=..., options=..., **changes)`` checks and packs them once.
+
+    ``solver(target, q0=None)`` is ``robot.ik_all(target, q0=q0, <the bound settings>)``: the same
+    AllSolutions (same answers, same order, same flags). ``solver.into(target, q0, q_out)`` writes
+    the answers into q_out (a writeable C-contiguous float64 (k_max, n) array), nearest q0 first,
+    and returns their number k: when k > k_max only the first k_max are written (call again with
+    a larger q_out); nothing else is allocated. For a full-pose target as a C-contiguous float64
+    (4, 4) array (and q0 None or a C-contiguous float64 (n,)) a call is one compiled call
+    (``all_at``) with ints for every other array; any other target or q0 takes ``ik_all``'s
+    checked path. Bad input raises ``ik_all``'s SolverInputError. Safe to call from several
+    threads at once (buffers from the robot's pool). A free joint is ``ik_all``'s alone::
+
+        solver = robot.all_solver(metric="l2")
+        out = np.empty((8, robot.dof))
+        k = solver.into(T, q_now, out)      # out[:k]: every answer, nearest q_now first
+    """
+
+    __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_complete", "_cont_at", "_entry",
+                 "_geometry", "_ip_at", "_keywords", "_label", "_method", "_q0", "_q_width", "_target_strides",
+                 "robot")
+
+    def __init__(self, robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
+                 options=None, **changes):
+        each, full, _code, metric_w, aparams, _tol = _settings(robot, attempts, distinct_tol, turns, metric,
+                                                               options, changes)
+        if accept is not None and not callable(accept):
+            raise SolverInputError(f"accept: expected a callable fn(q) -> bool, found {short_repr(accept)}")
+        self.robot = robot
+        self._keywords = dict(changes, attempts=attempts, metric=metric, turns=turns, distinct_tol=distinct_tol,
+                              options=options)
+        self._accept = accept
+        module = robot.module
+        m = robot.task_dim
+        self._entry = None
+        self._at_none = self._at_q0 = None
+        lengths_ok = all(a.shape == (4 + m,) for a in (each.params, full.params)) and all(
+            a.shape == (layout.ALL_AT_IPARAMS,) for a in (each.iparams, full.iparams))
+        if hasattr(module, "all_at") and getattr(module, "_UNCHECKED", None) is None and lengths_ok:
+            blocks = []
+            for have_q0 in (0.0, 1.0):
+                a = aparams.copy()
+                a[3] = have_q0
+                blocks.append(np.ascontiguousarray(np.concatenate(
+                    [robot.lower, robot.upper, each.params, full.params, a, metric_w]), dtype=np.float64))
+            ints = np.ascontiguousarray(np.concatenate([each.iparams, full.iparams]), dtype=np.int64)
+            continuous = np.ascontiguousarray(robot.continuous, dtype=np.bool_)
+            self._blocks = (blocks, ints, continuous)  # all_at reads them by address: kept alive here
+            self._at_none, self._at_q0 = blocks[0].ctypes.data, blocks[1].ctypes.data
+            self._ip_at, self._cont_at = ints.ctypes.data, continuous.ctypes.data
+            # numba's dispatcher until the first call, then the compiled entry point of its types (a
+            # C-contiguous float64 target and q0, ints: all a fast call passes), shared per robot
+            self._entry = robot.__dict__.get("_all_at_entry", module.all_at)
+        self._base_rows = max(int(aparams[0]), CLOSED_FORM_MAX_ANSWERS) + 1
+        self._target_strides = (32, 8) if robot.task == "pose" else _VECTOR_STRIDES
+        self._q0 = robot.default_q0
+        self._q_width = (robot.dof,)
+        form = module.CLOSED_FORM
+        self._method = f"closed_form:{form}"
+        # an exact family lists every branch; a search family's roots may miss one
+        self._complete = str(getattr(module, "CLOSED_FORM_METHOD", "")).startswith("exact")
+        self._label = BRANCH_FUNCTIONS.get(form)
+        self._geometry = getattr(module, "CLOSED_FORM_GEOMETRY", None)
+
+    def __repr__(self):
+        return f"<ikgen AllSolver of {self.robot.name!r}: {self._keywords!r}>"
+
+    def _run(self, target, q0):
+        """(q (k, n), meta (k, 8), flags [complete, singular, candidates, distinct, written, closed
+        form]) by all_at, or None when the request needs ik_all's checked path."""
+        robot = self.robot
+        have_q0 = q0 is not None
+        q0_arr = q0 if have_q0 else self._q0
+        at = self._at_q0 if have_q0 else self._at_none
+        pool = robot.__dict__.get("_all_buffers")
+        try:
+            b = pool.pop()
+        except (IndexError, AttributeError):
+            b = _take(robot, self._base_rows, self._base_rows)
+        try:
+            while True:
+                if b.base_rows < self._base_rows:
+                    b = _Buffers(robot, self._base_rows, max(b.rows, self._base_rows))
+                try:
+                    entry = self._entry
+                    count = entry(target, q0_arr, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+                    if entry is robot.module.all_at:
+                        self._entry = _entry_point(robot, entry, (target, q0_arr, at, self._ip_at, self._cont_at,
+                                                                  b.at, b.base_rows, b.rows))
+                except ValueError:  # an array of the wrong size (target (k, 4)): the checked path says which
+                    return None
+                except ZeroDivisionError:
+                    raise divides_by_zero() from None
+                if count <= b.rows:
+                    break
+                b = _Buffers(robot, b.base_rows, count)
+            if count < 0:
+                return None  # not a proper pose, or q0 outside the limits: the checked path says why
+            return b.q_out[:count].copy(), b.meta[:count].copy(), b.summary[:6].tolist()
+        finally:
+            _give(robot, b)
+
+    def _result(self, target, q, meta, flags):
+        closed = flags[5] == 1.0
+        label = self._label if closed else None
+        branches = None if label is None else (lambda q, g=self._geometry, T=target: label(g, T, q))
+        return AllSolutions(q, meta, complete=closed and flags[0] == 1.0 and self._complete,
+                            singular=flags[1] == 1.0, method=self._method if closed else "sampling",
+                            branches=branches, candidates=int(flags[2]))
+
+    def _fast(self, target, q0) -> bool:
+        return (self._entry is not None and type(target) is _ndarray and target.dtype is _F64
+                and target.strides == self._target_strides
+                and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES)))
+
+    def solve(self, target, q0=None) -> AllSolutions:
+        """robot.ik_all(target, q0=q0) with the bound settings (see the class docstring)."""
+        if self._fast(target, q0):
+            out = self._run(target, q0)
+            if out is not None:
+                q, meta, flags = out
+                if self._accept is not None:
+                    q, meta = _filtered(self.robot, q, meta, self._accept)
+                return self._result(target, q, meta, flags)
+        return _checked(self.robot, target, q0, self._accept, self._keywords)
+
+    __call__ = solve
+
+    def into(self, target, q0, q_out) -> int:
+        """Every answer into q_out (k_max, n), nearest q0 first; their number (see the class docstring)."""
+        if not (type(q_out) is _ndarray and q_out.dtype is _F64 and q_out.ndim == 2
+                and q_out.shape[1] == self._q_width[0] and q_out.flags.c_contiguous and q_out.flags.writeable):
+            raise SolverInputError(f"q_out: expected a writeable C-contiguous float64 array of shape (k_max, "
+                                   f"{self._q_width[0]}), found {describe_array(q_out)}")
+        out = self._run(target, q0) if self._fast(target, q0) and self._accept is None else None
+        if out is None:
+            q = self.solve(target, q0).q
+        else:
+            q = out[0]
+        k = q.shape[0]
+        w = min(k, q_out.shape[0])
+        q_out[:w] = q[:w]
+        return k
+
+
+def _entry_point(robot, dispatcher, args):
+    """The compiled entry point of all_at for these argument types (after a call with them),
+    remembered on the robot; the dispatcher itself when numba has none (NUMBA_DISABLE_JIT)."""
+    entry = compiled_entry(dispatcher, args)
+    if entry is None:
+        return dispatcher
+    robot._all_at_entry = entry
+    return entry
+
+
+def _checked(robot, target, q0, accept, keywords):
+    """ik_all's checked path with a solver's keywords."""
+    kw = dict(keywords)
+    attempts = kw.pop("attempts")
+    return _ik_all_checked(robot, target, attempts, q0=q0, accept=accept, **kw)
+
+
+def all_solver(robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6, options=None,
+               **changes) -> AllSolver:
+    """See :meth:`ikgen.runtime.robot.Robot.all_solver`."""
+    return AllSolver(robot, attempts, metric=metric, turns=turns, accept=accept, distinct_tol=distinct_tol,
+                     options=options, **changes)
+
+
+def _bound(robot, attempts, distinct_tol, turns, metric, options, changes):
+    """The AllSolver of these settings: the last one by identity of every value (a control loop
+    asks the same each time, and a literal is the same object each call), else the memo's."""
+    last = robot.__dict__.get("_all_last")
+    if (last is not None and last[0] is attempts and last[1] is distinct_tol and last[2] is turns
+            and last[3] is metric and last[4] is options and len(last[5]) == len(changes)):
+        same = True
+        for name, value in changes.items():
+            if last[5].get(name, _UNSET) is not value:
+                same = False
+                break
+        if same:
+            return last[6]
+    memo = robot.__dict__.setdefault("_all_solvers", {})
+    key = None
+    if isinstance(metric, str) and (options is None or isinstance(options, IKOptions)):
+        key = (options, type(attempts), attempts, type(distinct_tol), distinct_tol, type(turns), turns, metric,
+               *keyword_items(changes))
+        try:
+            solver = memo.get(key)
+        except TypeError:  # an unhashable keyword value (e.g. weights as a list)
+            key = solver = None
+    else:
+        solver = None
+    if solver is None:
+        solver = AllSolver(robot, attempts, metric=metric, turns=turns, distinct_tol=distinct_tol, options=options,
+                           **changes)
+        if key is not None:
+            if len(memo) >= 256:
+                memo.clear()
+            memo[key] = solver
+    if key is not None:  # remembered by identity only when its values are hashable (immutable)
+        robot._all_last = (attempts, distinct_tol, turns, metric, options, dict(changes), solver)
+    return solver
+
+
 def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, accept=None, free=None,
            free_samples=None, distinct_tol=1e-6, options=None, **changes) -> AllSolutions:
     """See :meth:`ikgen.runtime.robot.Robot.ik_all`."""
+    if free is None and free_samples is None:
+        solver = _bound(robot, attempts, distinct_tol, turns, metric, options, changes)
+        if solver._fast(target, q0):
+            out = solver._run(target, q0)
+            if out is not None:
+                q, meta, flags = out
+                if accept is not None:
+                    q, meta = _filtered(robot, q, meta, accept)
+                return solver._result(target, q, meta, flags)
+    return _ik_all_checked(robot, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept, free=free,
+                           free_samples=free_samples, distinct_tol=distinct_tol, options=options, **changes)
+
+
+@refusing_division_by_zero
+def _ik_all_checked(robot, target, attempts=64, *, q0=None, metric="max", turns=False, accept=None, free=None,
+                    free_samples=None, distinct_tol=1e-6, options=None, **changes) -> AllSolutions:
+    """ik_all with every input converted and checked in Python (any target form, a free joint)."""
     if not hasattr(robot.module, "all_into") or getattr(robot.module, "_UNCHECKED", None) is not None:
         return sampled_in_python(robot, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept,
                                  free=free, free_samples=free_samples, distinct_tol=distinct_tol, options=options,

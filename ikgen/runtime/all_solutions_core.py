@@ -42,9 +42,12 @@ import math
 
 import numba
 
+from ikgen.runtime._numba_ext import floats_at
 from ikgen.runtime.angles import TWO_PI
-from ikgen.runtime.codes import CONVERGED
+from ikgen.runtime.codes import CONVERGED, MAX_ITER
 from ikgen.runtime.joint_space import rand, rng_state, wrap_angle
+from ikgen.runtime.layout import ALL_AT_IPARAMS as AT_IPARAMS  # noqa: F401  (the generated all_at reads it)
+from ikgen.runtime.layout import CLOSED_FORM_MAX_ANSWERS, all_summary_size
 
 # an answer whose Jacobian's smallest pivot (full pivoting) is below this times its largest
 # entry is singular: near it, a continuum of configurations meets the target within tol
@@ -80,18 +83,57 @@ def _same(a, b, n, revolute, tol):
 
 
 @numba.njit(cache=True)
+def _clearly_regular(J, n, big, work):
+    """A cheap proof that _singular's test passes: |det J| (elimination with partial pivoting on a
+    copy in work) bounds J's smallest singular value from below, s_min >= |det J| / |J|_F^(n - 1),
+    and every pivot of full pivoting is at least s_min / n (it is the largest entry of a Schur
+    complement of J, whose smallest singular value is at least J's). True when that bound clears
+    the threshold twice over; False says nothing (the full test decides)."""
+    frob = 0.0
+    for r in range(n):
+        for c in range(n):
+            v = J[r, c]
+            work[r * n + c] = v
+            frob += v * v
+    det = 1.0
+    for k in range(n):
+        pr, pv = k, abs(work[k * n + k])
+        for r in range(k + 1, n):
+            if abs(work[r * n + k]) > pv:
+                pr, pv = r, abs(work[r * n + k])
+        if pv == 0.0:
+            return False
+        if pr != k:
+            for c in range(k, n):
+                work[k * n + c], work[pr * n + c] = work[pr * n + c], work[k * n + c]
+        piv = work[k * n + k]
+        det *= piv
+        inv = 1.0 / piv
+        for r in range(k + 1, n):
+            f = work[r * n + k] * inv
+            for c in range(k + 1, n):
+                work[r * n + c] -= f * work[k * n + c]
+    return abs(det) >= 2.0 * n * SINGULAR_PIVOT * big * math.sqrt(frob) ** (n - 1)
+
+
+@numba.njit(cache=True)
 def _singular(J, m, n, work):
     """Does J (m, n) with m == n lose rank? Gaussian elimination with full pivoting on a copy in
-    work (n * n): the smallest pivot against the largest entry. Redundant arms: never."""
+    work (n * n): the smallest pivot against the largest entry (after _clearly_regular's cheaper
+    proof that it does not, which settles most answers). Redundant arms: never."""
     if m != n:
         return False
     big = 0.0
     for r in range(n):
         for c in range(n):
-            work[r * n + c] = J[r, c]
             big = max(big, abs(J[r, c]))
     if big == 0.0:
         return True
+    if _clearly_regular(J, n, big, work):
+        return False
+    for r in range(n):
+        for c in range(n):
+            work[r * n + c] = J[r, c]
     for k in range(n):
         pr, pc, pv = k, k, -1.0
         for r in range(k, n):
@@ -236,13 +278,16 @@ def _expand(base, base_meta, count, n, lower, upper, continuous, revolute, turns
 
 
 @numba.njit(inline="always")  # inlined into each generated all_into: the kernels become static calls
-def all_solutions(solve, closed_form_all, arm, target, q0, params, params_full, ip_each, ip_full, aparams,
+def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, params_full, ip_each, ip_full, aparams,
                   metric_w, J, ws, hist, buffers):
     """Every answer of target; see the module docstring for the arguments. solve(target, q0, params,
     iparams, q_out, ws, hist, lower, upper, continuous): one solve of the loop within those limits,
     its info vector in ws[0:8] and its Jacobian in J, a view of ws (the module's solve_into, or the loop inlined
-    with other limits for a locked joint). arm: (n, m, lower, upper, continuous, revolute,
-    closed_form_geometry)."""
+    with other limits for a locked joint). confirm(target, q, params, iparams, ws) -> error: one FK
+    and Jacobian evaluation at q and the loop's error measure there; below tol, ws[0:8] and J are
+    as the loop leaves them after confirming q without an iteration, and the loop is not called (a
+    closed-form root within the limits is most often exact to rounding). arm: (n, m,
+    lower, upper, continuous, revolute, closed_form_geometry)."""
     n, m, lower, upper, continuous, revolute, closed_form_geometry = arm
     raw_q, raw_exact, base, base_meta, q_out, meta, summary = buffers
     info = ws[0:8]
@@ -292,7 +337,16 @@ def all_solutions(solve, closed_form_all, arm, target, q0, params, params_full, 
                 if continuous[i]:
                     start[i] = wrap_angle(start[i])
         candidates += 1
-        solve(target, start, p, ip, spare, ws, hist, lower, upper, continuous)
+        if use_closed_form and k < starts:  # within the limits already (_into_limits)
+            miss = confirm(target, start, p, ip, ws)
+            if miss < tol:
+                for i in range(n):
+                    spare[i] = start[i]
+            else:  # polished by the loop (a least-squares root, too: at a wrist-singular target the
+                # family flags the aligned branch so, and the loop takes it onto the continuum)
+                solve(target, start, p, ip, spare, ws, hist, lower, upper, continuous)
+        else:
+            solve(target, start, p, ip, spare, ws, hist, lower, upper, continuous)
         if info[0] == CONVERGED:  # J: the loop's last evaluation, at the answer it confirmed
             s = _singular(J, m, n, work)
             singular = singular or s
@@ -314,7 +368,70 @@ def all_solutions(solve, closed_form_all, arm, target, q0, params, params_full, 
     return rows
 
 
-def summary_size(n: int) -> int:
-    """float64 entries of all_solutions' summary (8 outputs, then scratch)."""
-    return 8 + 2 * n + max(n * n, 3 * n, 8)
+summary_size = all_summary_size  # float64 entries of all_solutions' summary (8 outputs, then scratch)
+
+
+@numba.njit(inline="always")
+def confirmed(info, tol, err, pos, rot):
+    """A candidate's first evaluation: err (inf when not finite). When it meets tol, the info vector
+    the loop writes for a start confirmed without an iteration (converged, 0 iterations and
+    restarts, its errors, no history row, one evaluation); else status max_iter."""
+    if not err < tol:
+        info[0] = MAX_ITER
+        return err if not math.isnan(err) else math.inf
+    info[0] = CONVERGED
+    info[1] = 0.0
+    info[2] = 0.0
+    info[3] = err
+    info[4] = pos
+    info[5] = rot
+    info[6] = 0.0
+    info[7] = 1.0
+    return err
+
+
+# all_at's arrays by address (layout.py: ALL_AT_IPARAMS, all_settings_size, all_buffers_size)
+@numba.njit(inline="always")
+def settings_at(address, n, m):
+    """(lower, upper, params, params_full, aparams, metric_w): views of all_at's settings."""
+    lower = floats_at(address, n)
+    upper = floats_at(address + 8 * n, n)
+    o = address + 16 * n
+    params = floats_at(o, 4 + m)
+    o += 8 * (4 + m)
+    params_full = floats_at(o, 4 + m)
+    o += 8 * (4 + m)
+    aparams = floats_at(o, 8)
+    return lower, upper, params, params_full, aparams, floats_at(o + 64, n)
+
+
+@numba.njit(inline="always")
+def buffers_at(address, ws_size, n, base_rows, rows):
+    """(ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary): views of all_at's buffers."""
+    R = CLOSED_FORM_MAX_ANSWERS
+    ws = floats_at(address, ws_size)
+    o = address + 8 * ws_size
+    raw_q = floats_at(o, (R, n))
+    o += 8 * R * n
+    raw_exact = floats_at(o, R)
+    o += 8 * R
+    base = floats_at(o, (base_rows, n))
+    o += 8 * base_rows * n
+    base_meta = floats_at(o, (base_rows, 8))
+    o += 64 * base_rows
+    q_out = floats_at(o, (rows, n))
+    o += 8 * rows * n
+    meta = floats_at(o, (rows, 8))
+    o += 64 * rows
+    return ws, raw_q, raw_exact, base, base_meta, q_out, meta, floats_at(o, 8 + 2 * n + max(n * n, 3 * n, 8))
+
+
+@numba.njit(inline="always")
+def q0_within(q0, n, lower, upper, continuous):
+    """q0 finite and within the limits to 1e-12 (continuous joints: finite), as the facade's start
+    check (inputs.start_array)."""
+    for i in range(n):
+        if not math.isfinite(q0[i]) or (not continuous[i] and (q0[i] < lower[i] - 1e-12 or q0[i] > upper[i] + 1e-12)):
+            return False
+    return True
 

@@ -25,3 +25,42 @@ def scratch_size(n: int, m: int) -> int:
     the distances of the start table's rows to the target, the closed-form answers compared."""
     k = max(m, n)
     return 6 * n + m + n * n + k * k + 2 * k + 9 + STALL_WINDOW + START_TABLE_ROWS + CLOSED_FORM_WORK
+
+
+# ---- a generated module's ``all_at`` (ik_all's call, its arrays by address: Python passes ints) ----
+# settings, float64: lower (n), upper (n), params (4 + m), params_full (4 + m), aparams (8),
+# metric_w (n); iparams, int64: ip_each (ALL_AT_IPARAMS), ip_full (ALL_AT_IPARAMS); buffers,
+# float64: ws (the module's WORKSPACE_SIZE), raw_q (R, n), raw_exact (R), base (B, n),
+# base_meta (B, 8), q_out (C, n), meta (C, 8), summary (all_summary_size(n)), with
+# R = CLOSED_FORM_MAX_ANSWERS and B, C the call's base_rows and rows (all_solutions_core has
+# what each holds; settings_at and buffers_at there are the compiled views).
+ALL_AT_IPARAMS = 7
+
+
+def all_summary_size(n: int) -> int:
+    """float64 entries of ik_all's summary (8 outputs, then scratch)."""
+    return 8 + 2 * n + max(n * n, 3 * n, 8)
+
+
+def all_settings_size(n: int, m: int) -> int:
+    """float64 entries of all_at's settings."""
+    return 2 * n + 2 * (4 + m) + 8 + n
+
+
+def all_buffers_size(ws_size: int, n: int, base_rows: int, rows: int) -> int:
+    """float64 entries of all_at's buffers."""
+    R = CLOSED_FORM_MAX_ANSWERS
+    return ws_size + R * n + R + base_rows * (n + 8) + rows * (n + 8) + all_summary_size(n)
+
+
+def all_buffer_views(block, ws_size: int, n: int, base_rows: int, rows: int) -> tuple:
+    """(ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary): views of a float64 block of
+    all_buffers_size entries, in all_at's layout (the Python side's names for the same memory)."""
+    R = CLOSED_FORM_MAX_ANSWERS
+    views, o = [], 0
+    for shape in ((ws_size,), (R, n), (R,), (base_rows, n), (base_rows, 8), (rows, n), (rows, 8),
+                  (all_summary_size(n),)):
+        size = shape[0] * (shape[1] if len(shape) > 1 else 1)
+        views.append(block[o:o + size].reshape(shape))
+        o += size
+    return tuple(views)

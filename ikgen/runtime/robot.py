@@ -18,6 +18,7 @@ import numpy as np
 
 from ikgen._text import short_repr
 from ikgen.errors import SolverInputError
+from ikgen.runtime import all_solutions as _all_solutions
 from ikgen.runtime import codes
 from ikgen.runtime.angles import wrap_angles
 from ikgen.runtime.bound import FirstCall, Solver, make_workspace, refusing_division_by_zero
@@ -378,7 +379,6 @@ class Robot(Kinematics):
             previous = q_out[k].copy()
         return PathResult.from_info(q_out, info, jumps=jumps)
 
-    @refusing_division_by_zero
     def ik_all(self, target, attempts=64, *, q0=None, metric="max", turns=False, accept=None, free=None,
                free_samples=None, distinct_tol=1e-6, options: IKOptions | None = None, **changes) -> AllSolutions:
         """Every configuration within the limits that reaches target, in one compiled call: an
@@ -399,8 +399,22 @@ class Robot(Kinematics):
         than a turn gives every turn-equivalent value (else the one nearest q0, or 0). accept:
         fn(q) -> bool keeps an answer. free: {joint name: value} locks a joint (7-DOF arms);
         free_samples=K (with free={name: None}) sweeps it over its range: the union. Of the
-        options, tol, weights, frame, seed and max_iter apply."""
-        from ikgen.runtime.all_solutions import ik_all
+        options, tol, weights, frame, seed and max_iter apply. For a control loop,
+        :meth:`all_solver` binds the settings once."""
+        return _all_solutions.ik_all(self, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept,
+                                     free=free, free_samples=free_samples, distinct_tol=distinct_tol, options=options,
+                                     **changes)
 
-        return ik_all(self, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept, free=free,
-                      free_samples=free_samples, distinct_tol=distinct_tol, options=options, **changes)
+    def all_solver(self, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
+                   options: IKOptions | None = None, **changes):
+        """:meth:`ik_all` with these settings checked and packed once (the form for a control loop):
+        ``solver(target, q0=None)`` returns what ``ik_all(target, q0=q0, ...)`` returns;
+        ``solver.into(target, q0, q_out)`` writes the answers into q_out (k_max, n), nearest q0
+        first, and returns their number. See :class:`~ikgen.runtime.all_solutions.AllSolver`::
+
+            solver = robot.all_solver()
+            out = np.empty((8, robot.dof))
+            k = solver.into(T, q_now, out)      # out[:k]: every answer, nearest q_now first
+        """
+        return _all_solutions.AllSolver(self, attempts, metric=metric, turns=turns, accept=accept,
+                                        distinct_tol=distinct_tol, options=options, **changes)

@@ -99,8 +99,8 @@ class _Buffers:
     """The arrays of one all_into call, views of one block (all_solutions_core's all_at layout, so
     all_at takes the block's address); a robot keeps a pool of them: one per call in flight."""
 
-    __slots__ = ("at", "base", "base_meta", "base_rows", "block", "meta", "q_out", "raw_exact", "raw_q", "rows",
-                 "summary", "ws")
+    __slots__ = ("at", "base", "base_meta", "base_rows", "block", "flags", "meta", "q_out", "raw_exact", "raw_q",
+                 "rows", "summary", "ws")
 
     def __init__(self, robot, base_rows, rows):
         n, ws_size = robot.dof, robot.module.WORKSPACE_SIZE
@@ -109,6 +109,7 @@ class _Buffers:
         self.at = self.block.ctypes.data
         (self.ws, self.raw_q, self.raw_exact, self.base, self.base_meta, self.q_out, self.meta,
          self.summary) = layout.all_buffer_views(self.block, ws_size, n, base_rows, rows)
+        self.flags = self.summary[:6]  # complete, singular, candidates, distinct, written, closed form
 
 
 def _take(robot, base_rows, rows):
@@ -122,9 +123,12 @@ def _take(robot, base_rows, rows):
     return b
 
 
+_POOL_SIZE = 8  # buffers a robot keeps (more calls at once make their own)
+
+
 def _give(robot, b):
     pool = robot.__dict__["_all_buffers"]
-    if len(pool) < 8:
+    if len(pool) < _POOL_SIZE:
         pool.append(b)
 
 
@@ -266,9 +270,9 @@ class AllSolver:
         k = solver.into(T, q_now, out)      # out[:k]: every answer, nearest q_now first
     """
 
-    __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_complete", "_cont_at", "_entry",
-                 "_geometry", "_ip_at", "_keywords", "_label", "_method", "_q0", "_q_width", "_target_strides",
-                 "robot")
+    __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_complete", "_cont_at", "_entry", "_fast",
+                 "_geometry", "_ip_at", "_keywords", "_label", "_method", "_pool", "_q0", "_q_width",
+                 "_target_strides", "robot")
 
     def __init__(self, robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
                  options=None, **changes):
@@ -282,8 +286,10 @@ class AllSolver:
         self._accept = accept
         module = robot.module
         m = robot.task_dim
-        self._entry = None
+        self._fast = False  # a module with all_at, options that pack as all_at reads them
+        self._entry = self._first_entry
         self._at_none = self._at_q0 = None
+        self._pool = robot.__dict__.setdefault("_all_buffers", [])
         lengths_ok = all(a.shape == (4 + m,) for a in (each.params, full.params)) and all(
             a.shape == (layout.ALL_AT_IPARAMS,) for a in (each.iparams, full.iparams))
         if hasattr(module, "all_at") and getattr(module, "_UNCHECKED", None) is None and lengths_ok:
@@ -298,9 +304,10 @@ class AllSolver:
             self._blocks = (blocks, ints, continuous)  # all_at reads them by address: kept alive here
             self._at_none, self._at_q0 = blocks[0].ctypes.data, blocks[1].ctypes.data
             self._ip_at, self._cont_at = ints.ctypes.data, continuous.ctypes.data
-            # numba's dispatcher until the first call, then the compiled entry point of its types (a
-            # C-contiguous float64 target and q0, ints: all a fast call passes), shared per robot
-            self._entry = robot.__dict__.get("_all_at_entry", module.all_at)
+            # the compiled entry point of all_at for a C-contiguous float64 target and q0 and ints (all a
+            # fast call passes), found by the robot's first fast call (_first_entry)
+            self._entry = robot.__dict__.get("_all_at_entry", self._first_entry)
+            self._fast = True
         self._base_rows = max(int(aparams[0]), CLOSED_FORM_MAX_ANSWERS) + 1
         self._target_strides = (32, 8) if robot.task == "pose" else _VECTOR_STRIDES
         self._q0 = robot.default_q0
@@ -315,64 +322,67 @@ class AllSolver:
     def __repr__(self):
         return f"<ikgen AllSolver of {self.robot.name!r}: {self._keywords!r}>"
 
+    def _first_entry(self, *args):
+        """The first fast call: numba's dispatcher (compiles or loads all_at), then its compiled
+        entry point for these types, for this solver and the robot's later ones."""
+        dispatcher = self.robot.module.all_at
+        count = dispatcher(*args)
+        self._entry = _entry_point(self.robot, dispatcher, args)
+        return count
+
     def _run(self, target, q0):
-        """(q (k, n), meta (k, 8), flags [complete, singular, candidates, distinct, written, closed
-        form]) by all_at, or None when the request needs ik_all's checked path."""
-        robot = self.robot
-        have_q0 = q0 is not None
-        q0_arr = q0 if have_q0 else self._q0
-        at = self._at_q0 if have_q0 else self._at_none
-        pool = robot.__dict__.get("_all_buffers")
+        """(buffers, count) of one all_at call, or None when the request needs ik_all's checked
+        path (a target of another size, not a proper pose, q0 not finite or outside the limits).
+        The caller reads the buffers, then gives them back to the pool."""
+        pool = self._pool
         try:
             b = pool.pop()
-        except (IndexError, AttributeError):
-            b = _take(robot, self._base_rows, self._base_rows)
+        except IndexError:
+            b = _Buffers(self.robot, self._base_rows, self._base_rows)
+        if q0 is None:
+            at, q0 = self._at_none, self._q0
+        else:
+            at = self._at_q0
         try:
-            while True:
-                if b.base_rows < self._base_rows:
-                    b = _Buffers(robot, self._base_rows, max(b.rows, self._base_rows))
-                try:
-                    entry = self._entry
-                    count = entry(target, q0_arr, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
-                    if entry is robot.module.all_at:
-                        self._entry = _entry_point(robot, entry, (target, q0_arr, at, self._ip_at, self._cont_at,
-                                                                  b.at, b.base_rows, b.rows))
-                except ValueError:  # an array of the wrong size (target (k, 4)): the checked path says which
-                    return None
-                except ZeroDivisionError:
-                    raise divides_by_zero() from None
-                if count <= b.rows:
-                    break
-                b = _Buffers(robot, b.base_rows, count)
-            if count < 0:
-                return None  # not a proper pose, or q0 outside the limits: the checked path says why
-            return b.q_out[:count].copy(), b.meta[:count].copy(), b.summary[:6].tolist()
-        finally:
-            _give(robot, b)
+            count = self._entry(target, q0, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+            while count > b.rows:  # more answers than rows (turns=True): again with room for them
+                b = _Buffers(self.robot, b.base_rows, count)
+                count = self._entry(target, q0, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+        except ValueError:  # an array of the wrong size (a (k, 4) target): the checked path says which
+            pool.append(b)
+            return None
+        except ZeroDivisionError:
+            pool.append(b)
+            raise divides_by_zero() from None
+        if count < 0:
+            pool.append(b)
+            return None
+        return b, count
 
-    def _result(self, target, q, meta, flags):
-        closed = flags[5] == 1.0
-        label = self._label if closed else None
-        branches = None if label is None else (lambda q, g=self._geometry, T=target: label(g, T, q))
-        return AllSolutions(q, meta, complete=closed and flags[0] == 1.0 and self._complete,
-                            singular=flags[1] == 1.0, method=self._method if closed else "sampling",
-                            branches=branches, candidates=int(flags[2]))
-
-    def _fast(self, target, q0) -> bool:
-        return (self._entry is not None and type(target) is _ndarray and target.dtype is _F64
-                and target.strides == self._target_strides
-                and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES)))
+    def _solve(self, target, q0, accept):
+        if (self._fast and type(target) is _ndarray and target.dtype is _F64 and target.strides == self._target_strides
+                and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
+            out = self._run(target, q0)
+            if out is not None:
+                b, count = out
+                q, meta = b.q_out[:count].copy(), b.meta[:count].copy()
+                complete, singular, candidates, _, _, closed = b.flags.tolist()
+                pool = self._pool
+                if len(pool) < _POOL_SIZE:
+                    pool.append(b)
+                if accept is not None:
+                    q, meta = _filtered(self.robot, q, meta, accept)
+                if closed == 1.0:
+                    label = self._label
+                    return AllSolutions(q, meta, complete == 1.0 and self._complete, singular == 1.0, self._method,
+                                        None if label is None else (
+                                            lambda q, g=self._geometry, T=target: label(g, T, q)), int(candidates))
+                return AllSolutions(q, meta, False, singular == 1.0, "sampling", None, int(candidates))
+        return _checked(self.robot, target, q0, accept, self._keywords)
 
     def solve(self, target, q0=None) -> AllSolutions:
         """robot.ik_all(target, q0=q0) with the bound settings (see the class docstring)."""
-        if self._fast(target, q0):
-            out = self._run(target, q0)
-            if out is not None:
-                q, meta, flags = out
-                if self._accept is not None:
-                    q, meta = _filtered(self.robot, q, meta, self._accept)
-                return self._result(target, q, meta, flags)
-        return _checked(self.robot, target, q0, self._accept, self._keywords)
+        return self._solve(target, q0, self._accept)
 
     __call__ = solve
 
@@ -382,15 +392,23 @@ class AllSolver:
                 and q_out.shape[1] == self._q_width[0] and q_out.flags.c_contiguous and q_out.flags.writeable):
             raise SolverInputError(f"q_out: expected a writeable C-contiguous float64 array of shape (k_max, "
                                    f"{self._q_width[0]}), found {describe_array(q_out)}")
-        out = self._run(target, q0) if self._fast(target, q0) and self._accept is None else None
-        if out is None:
-            q = self.solve(target, q0).q
-        else:
-            q = out[0]
-        k = q.shape[0]
-        w = min(k, q_out.shape[0])
+        if (self._fast and self._accept is None and type(target) is _ndarray and target.dtype is _F64
+                and target.strides == self._target_strides
+                and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
+            out = self._run(target, q0)
+            if out is not None:
+                b, count = out
+                w = min(count, q_out.shape[0])
+                q_out[:w] = b.q_out[:w]
+                pool = self._pool
+                if len(pool) < _POOL_SIZE:
+                    pool.append(b)
+                return count
+        q = self.solve(target, q0).q
+        count = q.shape[0]
+        w = min(count, q_out.shape[0])
         q_out[:w] = q[:w]
-        return k
+        return count
 
 
 def _entry_point(robot, dispatcher, args):
@@ -457,14 +475,7 @@ def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, ac
            free_samples=None, distinct_tol=1e-6, options=None, **changes) -> AllSolutions:
     """See :meth:`ikgen.runtime.robot.Robot.ik_all`."""
     if free is None and free_samples is None:
-        solver = _bound(robot, attempts, distinct_tol, turns, metric, options, changes)
-        if solver._fast(target, q0):
-            out = solver._run(target, q0)
-            if out is not None:
-                q, meta, flags = out
-                if accept is not None:
-                    q, meta = _filtered(robot, q, meta, accept)
-                return solver._result(target, q, meta, flags)
+        return _bound(robot, attempts, distinct_tol, turns, metric, options, changes)._solve(target, q0, accept)
     return _ik_all_checked(robot, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept, free=free,
                            free_samples=free_samples, distinct_tol=distinct_tol, options=options, **changes)
 

@@ -59,6 +59,41 @@ def store_rows(out, k, exact, cs, ss, prismatic):
     work[o + 12] = 1.0 if exact else 0.0
 
 
+# atan on [0, 1]: Cephes' rational form (atan.c, S. L. Moshier), relative error below 4e-16
+_ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
+           -1.228866684490136173410e2, -6.485021904942025371773e1)
+_ATAN_Q = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
+           4.853903996359136964868e2, 1.945506571482613964425e2)
+_ATAN_MOREBITS = 6.123233995736765886130e-17  # pi/4 - float(pi/4), twice
+
+
+@numba.njit(inline="always")
+def _atan_unit(t):
+    """atan(t) for t in [0, 1]: above 0.66 by atan(t) = pi/4 + atan((t - 1) / (t + 1))."""
+    base, extra = 0.0, 0.0
+    if t > 0.66:
+        base, extra = 0.25 * math.pi, 0.5 * _ATAN_MOREBITS
+        t = (t - 1.0) / (t + 1.0)
+    z = t * t
+    p = (((_ATAN_P[0] * z + _ATAN_P[1]) * z + _ATAN_P[2]) * z + _ATAN_P[3]) * z + _ATAN_P[4]
+    q = ((((z + _ATAN_Q[0]) * z + _ATAN_Q[1]) * z + _ATAN_Q[2]) * z + _ATAN_Q[3]) * z + _ATAN_Q[4]
+    return base + (t * z * p / q + extra) + t
+
+
+@numba.njit(cache=True)
+def atan2_unit(y, x):
+    """atan2(y, x) to within 2 ulp of libm's (the same signs and range (-pi, pi]), without its slow
+    paths: the complete set converts 48 (cos, sin) pairs per call, where libm's atan2 measured
+    about twice the time. Zeros, infinities and NaN go to libm."""
+    ax, ay = abs(x), abs(y)
+    if not (ax > 0.0 or ay > 0.0) or not (ax < math.inf and ay < math.inf):
+        return math.atan2(y, x)
+    r = 0.5 * math.pi - _atan_unit(ax / ay) if ay > ax else _atan_unit(ay / ax)
+    if x < 0.0:
+        r = math.pi - r
+    return -r if (y < 0.0 or (y == 0.0 and math.copysign(1.0, y) < 0.0)) else r
+
+
 @numba.njit(cache=True)
 def store_angles(out, k, exact, cs, ss, prismatic):
     """Answer k into out = (q_out (MAX, 6), exact_out (MAX,)): angles by atan2, in (-pi, pi]."""
@@ -66,7 +101,7 @@ def store_angles(out, k, exact, cs, ss, prismatic):
         return
     q_out, exact_out = out
     for i in range(6):
-        q_out[k, i] = cs[i] if (prismatic >> i) & 1 else math.atan2(ss[i], cs[i])
+        q_out[k, i] = cs[i] if (prismatic >> i) & 1 else atan2_unit(ss[i], cs[i])
     exact_out[k] = 1.0 if exact else 0.0
 
 

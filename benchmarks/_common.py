@@ -20,7 +20,8 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "benchmarks" / "results"
-PEER_DISTRIBUTIONS = ("roboticstoolbox-python", "pytracik", "ikpy", "pin", "example-robot-data", "scipy")
+PEER_DISTRIBUTIONS = ("roboticstoolbox-python", "pytracik", "ikpy", "pin", "example-robot-data", "scipy", "EAIK",
+                      "ik-geo")
 
 
 def _version(dist):

@@ -2,6 +2,9 @@
 
     python benchmarks/analytic.py [N] [--arms ur5,puma560,kr6r900,general6r,panda_q7] [--out DIR]
 
+ikgen's rows: ``ik_all`` (the AllSolutions arrays), ``all_solver`` (robot.all_solver(): the same
+call with its settings bound), ``all_solver.into`` (the answers written into a caller's array,
+only the count returned), ik_all as a list of IKResult objects, and ``ik`` (one answer).
 Per arm and method: median and p95 microseconds per call from Python, answers per call, the
 share of targets where the method returned the complete set (against the reference: the union
 of every method's answers that an independent numpy DH product confirms to 1e-9 and that lie
@@ -12,7 +15,8 @@ from the Jacobian), its FK checked against ikgen's first (a peer whose FK disagr
 out of that arm, and the table says so). Conventions: ik-geo reads a rotation as nested
 columns and wants axis points at the meeting points of intersecting axes (moved there here);
 EAIK's HP robot has the tool rotation identity at q = 0, so its targets are T R_M^T.
-The Panda row locks joint 7 (ikgen ``free=``, EAIK ``fixed_axes``); ik-geo has no fixed axis.
+The Panda row locks joint 7 (ikgen ``free=``, EAIK ``fixed_axes``: its fwdKin and IK take and
+return all 7 joints, the fixed one relative to the reference configuration); ik-geo has no fixed axis.
 """
 from __future__ import annotations
 
@@ -91,6 +95,18 @@ def axes_points(robot, q_ref):
     return H, P, M
 
 
+def _with_locked(q, free_j, value):
+    """A peer's answer as the arm's joint vector: the locked joint at its value (EAIK returns it
+    as one of the joints, relative to the reference; a 6-vector gets it inserted)."""
+    if free_j is None:
+        return q
+    if len(q) > free_j and len(q) == len(PANDA_MDH):
+        q = q.copy()
+        q[free_j] = value
+        return q
+    return np.insert(q, free_j, value)
+
+
 def timed(fn, targets, repeat=1):
     times, outs = [], []
     for T in targets:
@@ -166,7 +182,9 @@ def run_arm(name, count, rng):
             notes.append(f"EAIK: no decomposition for {name} ({peer.getKinematicFamily()})")
         else:
             qt = qs[0]
-            Tp = peer.fwdKin(qt if free_j is None else qt[keep]) if free_j is not None else peer.fwdKin(qt)
+            # with a fixed axis EAIK still takes and returns every joint, the fixed one at its
+            # value relative to the reference configuration (0 here: the axes are taken there)
+            Tp = peer.fwdKin(qt if free_j is None else np.insert(qt[keep], free_j, 0.0))
             Tp = np.array(Tp) @ np.block([[RM, np.zeros((3, 1))], [np.zeros((1, 3)), np.ones((1, 1))]])
             if pose_error(Tp, targets[0]) > 1e-9:
                 notes.append(f"EAIK: FK differs from ikgen's by {pose_error(Tp, targets[0]):.2e}; left out")
@@ -179,8 +197,7 @@ def run_arm(name, count, rng):
                 med, p95, outs = timed(eaik_call, targets)
                 sols = []
                 for o in outs:
-                    qsol = [np.insert(np.asarray(x), free_j, value) if free_j is not None else np.asarray(x)
-                            for x, ls in zip(o.Q, o.is_LS) if not ls]
+                    qsol = [_with_locked(np.asarray(x), free_j, value) for x, ls in zip(o.Q, o.is_LS) if not ls]
                     sols.append(qsol)
                 answers["EAIK"] = sols
                 rows.append(["EAIK", med, p95, sols])
@@ -224,6 +241,17 @@ def run_arm(name, count, rng):
     med, p95, outs = timed(lambda T: robot.ik_all(T, free=free), targets)
     answers["ikgen ik_all"] = [list(s.q) for s in outs]
     rows.append(["ikgen ik_all", med, p95, outs])
+    if free is None:  # ik_all with its settings bound: the call, and into a caller's array
+        solver = robot.all_solver()
+        solver(targets[0])
+        med, p95, outs = timed(solver, targets)
+        answers["ikgen all_solver"] = [list(s.q) for s in outs]
+        rows.append(["ikgen all_solver", med, p95, outs])
+        out = np.empty((64, robot.dof))
+        solver.into(targets[0], None, out)
+        med, p95, counts = timed(lambda T: solver.into(T, None, out), targets)
+        answers["ikgen all_solver.into"] = [list(out[:solver.into(T, None, out)].copy()) for T in targets]
+        rows.append(["ikgen all_solver.into", med, p95, counts])
     q0 = robot.default_q0
     med, p95, outs = timed(lambda T: robot.ik(T, q0), targets)
     answers["ikgen ik"] = [[r.q] if r.converged else [] for r in outs]
@@ -231,14 +259,16 @@ def run_arm(name, count, rng):
     med, p95, outs = timed(lambda T: list(robot.ik_all(T, free=free)), targets)  # as IKResult objects
     answers["ikgen ik_all as a list"] = [[r.q for r in o] for o in outs]
     rows.append(["ikgen ik_all as a list", med, p95, outs])
-    # reference: every method's verified answers within the limits, modulo turns
+    # reference: every method's verified answers within the limits, modulo turns (with a locked
+    # joint, only those that hold it at its value: ikgen ik's redundant answer moves it)
     reference = []
     for k, T in enumerate(targets):
         pool = []
         for method in answers:
             for q in answers[method][k]:
                 q = into_limits(q, lower, upper)
-                if q is not None and pose_error(fk(q), T) < 1e-9:
+                if q is not None and pose_error(fk(q), T) < 1e-9 and (
+                        free_j is None or abs(q[free_j] - value) < 1e-9):
                     pool.append(q)
         reference.append(distinct(pool))
     table = []

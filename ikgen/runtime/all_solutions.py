@@ -435,7 +435,7 @@ def all_solver(robot, attempts=64, *, metric="max", turns=False, accept=None, di
                      options=options, **changes)
 
 
-def _bound(robot, attempts, distinct_tol, turns, metric, options, changes):
+def bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes):
     """The AllSolver of these settings: the last one by identity of every value (a control loop
     asks the same each time, and a literal is the same object each call), else the memo's."""
     last = robot.__dict__.get("_all_last")
@@ -475,7 +475,7 @@ def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, ac
            free_samples=None, distinct_tol=1e-6, options=None, **changes) -> AllSolutions:
     """See :meth:`ikgen.runtime.robot.Robot.ik_all`."""
     if free is None and free_samples is None:
-        return _bound(robot, attempts, distinct_tol, turns, metric, options, changes)._solve(target, q0, accept)
+        return bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes)._solve(target, q0, accept)
     return _ik_all_checked(robot, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept, free=free,
                            free_samples=free_samples, distinct_tol=distinct_tol, options=options, **changes)
 

@@ -6,7 +6,7 @@ import argparse
 import json
 
 import ikgen
-from ikgen.cli.args import add_chain_flags, integer, lock_pair, number
+from ikgen.cli.args import add_chain_flags, integer, load_robot, lock_pair, number
 from ikgen.runtime.options import check_attempts
 
 EPILOG = """targets:
@@ -51,7 +51,7 @@ FLAGS = {"q0": "--guess", "max_iter": "--max-iter", "max_restarts": "--restarts"
 def add_parser(sub) -> None:
     s = sub.add_parser("solve", help="solve one IK problem", epilog=EPILOG,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
-    s.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf) or generated module (.py)")
+    s.add_argument("file", metavar="FILE", help="robot file (.yaml, .urdf, .xml URDF or MJCF, .xacro with --allow-xacro), rd:NAME, or generated module (.py)")
     s.add_argument("--target", nargs="+", type=number, metavar="V", help="target task values")
     s.add_argument("--quat", nargs=4, type=number, metavar=("X", "Y", "Z", "W"), help="orientation, (x, y, z, w)")
     s.add_argument("--quat-wxyz", nargs=4, type=number, metavar=("W", "X", "Y", "Z"),
@@ -151,7 +151,7 @@ def run(args) -> int:
 
         robot = load_compiled(args)
     else:
-        robot = ikgen.load(args.file, base=args.base, tip=args.tip)
+        robot = load_robot(args)
     try:
         target = target_from_args(robot, args)
         if args.all:
@@ -200,13 +200,24 @@ def _with_flag(exc, args) -> ikgen.SolverInputError:
     return ikgen.SolverInputError(f"{flag}: {rest}" if sep and flag else str(exc))
 
 
+BRANCH_NAMES = ("shoulder", "elbow", "wrist")
+
+
 def _print_all(robot, solutions, as_json) -> int:
+    branches = solutions.branches  # (k, 3) shoulder, elbow, wrist signs where the closed form names them
     if as_json:
+        rows = [s.to_dict() for s in solutions]
+        if branches is not None:
+            for row, b in zip(rows, branches):
+                row["branch"] = dict(zip(BRANCH_NAMES, (int(x) for x in b)))
         print(json.dumps({"joint_names": list(robot.joint_names), "count": len(solutions),
-                          "solutions": [s.to_dict() for s in solutions]}))
+                          "complete": bool(solutions.complete), "method": solutions.method, "solutions": rows}))
     else:
-        print(f"{robot.name}: {len(solutions)} distinct solution(s)")
+        print(f"{robot.name}: {len(solutions)} distinct solution(s)"
+              + (" (the complete set)" if solutions.complete else ""))
         for i, s in enumerate(solutions):
+            label = "" if branches is None else "   " + " ".join(
+                f"{n}{'+' if x > 0 else '-'}" for n, x in zip(BRANCH_NAMES, branches[i]))
             print(f"  [{i}] " + "  ".join(f"{n}={v:.9g}" for n, v in zip(robot.joint_names, s.q))
-                  + f"   error {s.error:.2g}")
+                  + f"   error {s.error:.2g}" + label)
     return 0 if solutions else 1

@@ -117,23 +117,34 @@ def _clearly_regular(J, n, big, work):
 
 
 @numba.njit(cache=True)
-def _singular(J, m, n, work):
-    """Does J (m, n) with m == n lose rank? Gaussian elimination with full pivoting on a copy in
-    work (n * n): the smallest pivot against the largest entry (after _clearly_regular's cheaper
-    proof that it does not, which settles most answers). Redundant arms: never."""
-    if m != n:
+def _singular(J, m, n, work, lower, upper):
+    """Does J (m, n) lose rank in the columns of the joints that move (a locked joint, lower ==
+    upper, is left out), when they are m? Gaussian elimination with full pivoting on a copy of
+    those columns in work (m * m): the smallest pivot against the largest entry (for a square J
+    without a locked joint after _clearly_regular's cheaper proof that it does not, which settles
+    most answers). Redundant arms (more moving joints than task rows): never."""
+    free = 0
+    for c in range(n):
+        if lower[c] != upper[c]:
+            free += 1
+    if free != m:
         return False
     big = 0.0
-    for r in range(n):
+    for r in range(m):
         for c in range(n):
-            big = max(big, abs(J[r, c]))
+            if lower[c] != upper[c]:
+                big = max(big, abs(J[r, c]))
     if big == 0.0:
         return True
-    if _clearly_regular(J, n, big, work):
+    if free == n and _clearly_regular(J, n, big, work):
         return False
-    for r in range(n):
+    for r in range(m):
+        k = 0
         for c in range(n):
-            work[r * n + c] = J[r, c]
+            if lower[c] != upper[c]:
+                work[r * m + k] = J[r, c]
+                k += 1
+    n = m
     for k in range(n):
         pr, pc, pv = k, k, -1.0
         for r in range(k, n):
@@ -348,7 +359,7 @@ def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, para
         else:
             solve(target, start, p, ip, spare, ws, hist, lower, upper, continuous)
         if info[0] == CONVERGED:  # J: the loop's last evaluation, at the answer it confirmed
-            s = _singular(J, m, n, work)
+            s = _singular(J, m, n, work, lower, upper)
             singular = singular or s
             count = _keep(spare, info, exact, s, base, base_meta, count, n, revolute, same_tol)
             missed = k == starts

@@ -134,6 +134,15 @@ def _locked_pairs(locked) -> tuple:
     return tuple(out)
 
 
+def free_joint_locked(robot, locked) -> bool:
+    """Is ``locked`` one joint of ``robot`` whose locking leaves a chain with a closed form
+    (the module's FREE_JOINTS)?"""
+    if robot is None or len(locked) != 1:
+        return False
+    names = {row[0] for row in getattr(robot.module, "FREE_JOINTS", ())}
+    return locked[0][0] in names
+
+
 def _numpy_all_finite(values) -> bool:
     return bool(np.isfinite(values).all())
 
@@ -172,7 +181,9 @@ class IKOptions:
     that passes a limit of a joint whose limits span a full turn (module.WRAPS) moves a turn back
     inside rather than stopping at the limit: the same pose, within the limits.
     closed_form (dls, full-pose targets): arms with a closed-form IK (module.CLOSED_FORM, e.g. the
-    UR family) start from its exact answer nearest q0 within the limits; False: numeric starts only.
+    UR family) start from its exact answer nearest q0 within the limits; a 7-joint arm with a
+    free-joint closed form (module.FREE_JOINTS) from the answer of its six other joints with one
+    joint at its locked value (or, nothing locked, at q0's value); False: numeric starts only.
     history: keep every iterate (``IKResult.history``).
 
     Which answer (``ikgen.runtime.choice``, docs/redundancy.md); checked against the robot when
@@ -303,7 +314,9 @@ class IKOptions:
         ``robot`` here, params continues with their values and iparams with [bits, 0]
         (``ikgen.runtime.choice``)."""
         params = np.concatenate([[self.tol, self.damping, self.step_max, self.timeout or 0.0], np.ones(task_dim)])
-        closed_form = self.closed_form and not self.locked  # the closed form's answers move every joint
+        # a 6-joint closed form's answers move every joint; a 7-joint arm with one joint locked may
+        # have one of the other six (its module's FREE_JOINTS)
+        closed_form = self.closed_form and (not self.locked or free_joint_locked(robot, self.locked))
         iparams = [METHODS[self.method], self.resolved_max_iter, self.resolved_max_restarts, self.seed,
                    FRAMES[self.frame], self.attempt_iter,
                    codes.AID_WRAP_TURNS | (codes.AID_START_TABLE if self.start_table else 0)

@@ -100,9 +100,24 @@ def test_clearly_regular_never_contradicts_the_full_pivoting_test():
         big = float(np.abs(A).max())
         if all_solutions_core._clearly_regular(A, 6, big, work):
             settled += 1
-            assert not all_solutions_core._singular(A, 6, 6, work)
+            assert not all_solutions_core._singular(A, 6, 6, work, -np.ones(6), np.ones(6))
             assert np.linalg.svd(A, compute_uv=False)[-1] >= 6e-6 * big  # sigma_min >= n * threshold
     assert settled > 1000  # it settles the common case
+
+
+def test_a_locked_joints_column_is_left_out_of_the_singularity_test():
+    """A 7-joint arm with one joint locked (lower == upper) is the square problem of the other six."""
+    rng = np.random.default_rng(4)
+    work = np.empty(49)
+    lower, upper = -np.ones(7), np.ones(7)
+    lower[2] = upper[2] = 0.3
+    for k in range(200):
+        A = rng.normal(size=(6, 6))
+        if k % 2:
+            A[:, 5] = A[:, :5] @ rng.normal(size=5)  # rank 5
+        J = np.insert(A, 2, rng.normal(size=6), axis=1)  # the locked joint's column: any values
+        assert all_solutions_core._singular(J, 6, 7, work, lower, upper) == bool(k % 2)
+        assert not all_solutions_core._singular(J, 6, 7, work, -np.ones(7), np.ones(7))  # redundant: never
 
 
 def test_threads_get_the_serial_answers(planar2r):

@@ -199,8 +199,16 @@ def solve(lower, upper, continuous, hold, target, q0, params, iparams, F, J, scr
     project(q, n, lower, upper, continuous, wraps, method == DLS, False)
     apply_lock(q, n, lock_mask, lock_value, locked)  # a free-joint closed form reads the locked value in q
     if method == DLS and (iparams[6] & AID_CLOSED_FORM) != 0:
-        start_from_closed_form(closed_form_start, closed_form_geometry, target, q0, n, m, weights, lower, upper,
-                                continuous, wraps, q, answers, lock_mask, locked)
+        # a redundant arm asked for a rest posture starts from the closed-form answer nearest it
+        # (a free-joint closed form at the rest value of its joint): nearest q0, it would meet
+        # the target at once and leave the pull nothing to do
+        toward_rest = pulled and not locked and n > m
+        reference = rest if toward_rest else q0
+        if toward_rest:
+            for i in range(n):
+                q[i] = rest[i]
+        start_from_closed_form(closed_form_start, closed_form_geometry, target, reference, n, m, weights, lower,
+                                upper, continuous, wraps, q, answers, lock_mask, locked)
         apply_lock(q, n, lock_mask, lock_value, locked)
 
     total = 0

@@ -188,8 +188,9 @@ class IKOptions:
 
     Which answer (``ikgen.runtime.choice``, docs/redundancy.md); checked against the robot when
     packed for it:
-    rest: None or (n,) a posture within the limits: the DLS steps of the first starts are damped
-    toward it (they drift toward it along the answers they approach), and once the task is met
+    rest: None or (n,) a posture within the limits: a redundant arm with a free-joint closed form
+    starts from its answer nearest it, the DLS steps of the first starts are damped toward it
+    (they drift toward it along the answers they approach), and once the task is met
     null-space steps of the Jacobian may pull the answer further toward it without leaving the
     task (secondary_evals; the answer still meets tol).
     rest_weight: the weight of the rest term against the limit-margin term (> 0).

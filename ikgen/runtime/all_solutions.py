@@ -139,21 +139,36 @@ class _Request:
     __slots__ = ("target", "q0", "params", "params_full", "ip_each", "ip_full", "aparams", "metric_w", "tol")
 
 
+def _recall(memo, options, attempts, distinct_tol, turns, metric, changes):
+    """(key, value) of a request's settings in a per-robot memo: key None when they cannot be a
+    key (an unhashable value, e.g. weights as a list, or metric weights), value None when not
+    remembered. The key holds each value's type: True == 1, but attempts=True is refused."""
+    if not (isinstance(metric, str) and (options is None or isinstance(options, IKOptions))):
+        return None, None
+    key = (options, type(attempts), attempts, type(distinct_tol), distinct_tol, type(turns), turns, metric,
+           *keyword_items(changes))
+    try:
+        return key, memo.get(key)
+    except TypeError:
+        return None, None
+
+
+def _remember(memo, key, value):
+    """memo[key] = value (nothing when key is None), the memo emptied once it holds 256."""
+    if key is not None:
+        if len(memo) >= 256:
+            memo.clear()
+        memo[key] = value
+
+
 def _settings(robot, attempts, distinct_tol, turns, metric, options, changes):
     """(each Solver, full Solver, metric code, metric weights, aparams template, tol) of a
     request's settings, checked; memoised per robot for hashable ones (a control loop asks the
     same every time). The key holds each value's type: True == 1, but attempts=True is refused."""
     memo = robot.__dict__.setdefault("_all_settings", {})
-    key = None
-    if isinstance(metric, str) and (options is None or isinstance(options, IKOptions)):
-        key = (options, type(attempts), attempts, type(distinct_tol), distinct_tol, type(turns), turns, metric,
-               *keyword_items(changes))
-        try:
-            hit = memo.get(key)
-        except TypeError:  # an unhashable keyword value (e.g. weights as a list)
-            key = hit = None
-        if hit is not None:
-            return hit
+    key, hit = _recall(memo, options, attempts, distinct_tol, turns, metric, changes)
+    if hit is not None:
+        return hit
     attempts, distinct_tol = check_attempts(attempts), check_distinct_tol(distinct_tol)
     if not isinstance(turns, (bool, np.bool_)):
         raise SolverInputError(f"turns: expected True or False, found {short_repr(turns)}")
@@ -164,10 +179,7 @@ def _settings(robot, attempts, distinct_tol, turns, metric, options, changes):
     aparams = np.array([attempts, distinct_tol, float(bool(turns)), 0.0, code,
                         float(robot.module.CLOSED_FORM is not None), 0.0, 0.0])
     value = (each, full, code, metric_w, aparams, given.tol)
-    if key is not None:
-        if len(memo) >= 256:
-            memo.clear()
-        memo[key] = value
+    _remember(memo, key, value)
     return value
 
 
@@ -452,23 +464,11 @@ def bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes)
         if same:
             return last[6]
     memo = robot.__dict__.setdefault("_all_solvers", {})
-    key = None
-    if isinstance(metric, str) and (options is None or isinstance(options, IKOptions)):
-        key = (options, type(attempts), attempts, type(distinct_tol), distinct_tol, type(turns), turns, metric,
-               *keyword_items(changes))
-        try:
-            solver = memo.get(key)
-        except TypeError:  # an unhashable keyword value (e.g. weights as a list)
-            key = solver = None
-    else:
-        solver = None
+    key, solver = _recall(memo, options, attempts, distinct_tol, turns, metric, changes)
     if solver is None:
         solver = AllSolver(robot, attempts, metric=metric, turns=turns, distinct_tol=distinct_tol, options=options,
                            **changes)
-        if key is not None:
-            if len(memo) >= 256:
-                memo.clear()
-            memo[key] = solver
+        _remember(memo, key, solver)
     if key is not None:  # remembered by identity only when its values are hashable (immutable)
         robot._all_last = (attempts, distinct_tol, turns, metric, options, dict(changes), solver)
     return solver

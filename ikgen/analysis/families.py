@@ -17,12 +17,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from ikgen.runtime.family_geometry import meeting_point, mirror_chain
+from ikgen.runtime.family_geometry import (
+    GENERIC_TOL,
+    MEET_TOL,
+    PARALLEL_TOL,
+    meeting_point,
+    mirror_chain,
+)
 
-PARALLEL_TOL = 1e-9   # |h_i x h_j| below this: parallel axes
-MEET_TOL = 1e-9       # m (relative to the reach): axes this close meet
+# PARALLEL_TOL: |h_i x h_j| below it, parallel axes; MEET_TOL (relative to the reach): axes this
+# close meet; GENERIC_TOL: |h_i x h_j| above it, clearly not parallel (family_geometry, shared
+# with the run-time test of a locked chain)
 POE_TOL = 1e-9        # the product-of-exponentials form must match FK this closely (relative)
-GENERIC_TOL = 1e-6    # |h_i x h_j| above this: clearly not parallel
 
 
 def parallel(h1, h2) -> bool:

@@ -19,6 +19,14 @@ import numpy as np
 from ikgen.runtime.layout import SPHERICAL_SIZE, THREE_PARALLEL_SIZE
 from ikgen.runtime.search_geometry import PACKERS as SEARCH_PACKERS
 
+# The tolerances of the family tests (analysis/families.py at build time, runtime/free_joint.py
+# on a locked chain at run time): axes are parallel when |h_i x h_j| < PARALLEL_TOL, lines meet
+# when their distance is below MEET_TOL times the reach, and "general" axes are at least
+# GENERIC_TOL away from the special case
+PARALLEL_TOL = 1e-9
+MEET_TOL = 1e-9
+GENERIC_TOL = 1e-6
+
 
 def meeting_point(o1, h1, o2, h2) -> np.ndarray:
     """The point midway between the nearest points of two non-parallel lines (where they meet)."""

@@ -17,7 +17,7 @@ A module with lockable joints carries FREE_JOINT_GEOMETRY (float64[layout.free_g
     axes (3 n), points (3 n)   h_i and o_i at q = 0 (product-of-exponentials form, base frame)
     M (16)          T_base_tool(0), row-major
     start joint     the joint whose value at q0 a plain solve's closed-form start keeps (-1: none)
-    reach           the length scale of the family tests (families.MEET_TOL is relative to it)
+    reach           the length scale of the family tests (family_geometry.MEET_TOL is relative to it)
 
 The entry points:
     free_joint_seed(g, target, q0, locked, lower, upper, continuous, q, work) -> bool
@@ -37,6 +37,11 @@ import numba
 
 from ikgen.runtime._numba_ext import view2d
 from ikgen.runtime.closed_form_pick import nearest_turn
+from ikgen.runtime.family_geometry import (  # the build's family tests'
+    GENERIC_TOL,
+    MEET_TOL,
+    PARALLEL_TOL,
+)
 from ikgen.runtime.layout import CLOSED_FORM_MAX_ANSWERS, SPHERICAL_SIZE
 from ikgen.runtime.spherical import (
     GENERAL,
@@ -47,10 +52,6 @@ from ikgen.runtime.spherical import (
 )
 from ikgen.runtime.subproblems import add, cross, dot, rot, scale, sub, vec
 
-# the tolerances of analysis/families.py (its module docstring): parallel, meeting, clearly apart
-_PARALLEL_TOL = 1e-9
-_MEET_TOL = 1e-9
-_GENERIC_TOL = 1e-6
 _CHAIN = 48  # the 6-joint chain in scratch: axes (18), points (18), R_M row-major (9), p_M (3)
 
 
@@ -89,9 +90,9 @@ def _unit_normal(h):
 def _meet(o1, h1, o2, h2, reach):
     n = cross(h1, h2)
     norm = _norm(n)
-    if norm <= _GENERIC_TOL:
+    if norm <= GENERIC_TOL:
         return False
-    return abs(dot(sub(o2, o1), n)) / norm <= _MEET_TOL * reach
+    return abs(dot(sub(o2, o1), n)) / norm <= MEET_TOL * reach
 
 
 @numba.njit(cache=True)
@@ -100,24 +101,24 @@ def _family_holds(c, variant, prismatic, reach):
     prismatic: bit i set for a prismatic joint i."""
     h1, h2, h3, h4, h5, h6 = vec(c, 0), vec(c, 3), vec(c, 6), vec(c, 9), vec(c, 12), vec(c, 15)
     o1, o2, o3, o4, o5, o6 = vec(c, 18), vec(c, 21), vec(c, 24), vec(c, 27), vec(c, 30), vec(c, 33)
-    if not (_meet(o4, h4, o5, h5, reach) and _norm(cross(h5, h6)) > _GENERIC_TOL):
+    if not (_meet(o4, h4, o5, h5, reach) and _norm(cross(h5, h6)) > GENERIC_TOL):
         return False
     n = cross(h4, h5)
     w = add(o4, scale(dot(cross(sub(o5, o4), h5), n) / dot(n, n), h4))  # the wrist centre, on line 4
-    if _norm(cross(sub(w, o6), h6)) > _MEET_TOL * reach:
+    if _norm(cross(sub(w, o6), h6)) > MEET_TOL * reach:
         return False
     if variant == TWO_INTERSECTING_PRISMATIC:
         return prismatic == (1 << 2) and _meet(o1, h1, o2, h2, reach)
     if prismatic != 0:
         return False
     if variant == TWO_PARALLEL:
-        return _norm(cross(h2, h3)) < _PARALLEL_TOL and _norm(cross(h1, h2)) > _GENERIC_TOL
+        return _norm(cross(h2, h3)) < PARALLEL_TOL and _norm(cross(h1, h2)) > GENERIC_TOL
     if variant == TWO_INTERSECTING:
-        if not (_meet(o1, h1, o2, h2, reach) and _norm(cross(h2, h3)) > _GENERIC_TOL):
+        if not (_meet(o1, h1, o2, h2, reach) and _norm(cross(h2, h3)) > GENERIC_TOL):
             return False
         p12 = _meeting_point(o1, h1, o2, h2)
-        return _norm(cross(sub(p12, o3), h3)) > _GENERIC_TOL * reach
-    return variant == GENERAL and _norm(cross(h1, h2)) > _GENERIC_TOL and _norm(cross(h2, h3)) > _GENERIC_TOL
+        return _norm(cross(sub(p12, o3), h3)) > GENERIC_TOL * reach
+    return variant == GENERAL and _norm(cross(h1, h2)) > GENERIC_TOL and _norm(cross(h2, h3)) > GENERIC_TOL
 
 
 @numba.njit(cache=True)

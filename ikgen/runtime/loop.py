@@ -119,8 +119,9 @@ def solve(lower, upper, continuous, hold, target, q0, params, iparams, F, J, scr
     the start table's when q0's is at least near (lie.pose_start_rank); closed_form_start(geometry,
     target, q0, locked, lower, upper, continuous, q, answers) writes a closed-form start into q
     (family_solvers.py; locked: the one locked joint, its value in q, or -1). Nothing is
-    allocated here, so a solve called from Python costs no allocation. The answer written to q_out is the best iterate found (within limits when one
-    was); status CONVERGED means its own FK matched the target within tol and it is within limits.
+    allocated here, so a solve called from Python costs no allocation. The answer written to
+    q_out is the best iterate found (within limits when one was); status CONVERGED means its own
+    FK matched the target within tol and it is within limits.
     """
     weights = params[4:4 + m]
     flags = iparams[7] if iparams.shape[0] > 7 else 0

@@ -154,8 +154,8 @@ def run_arm(name, count, rng):
         fk, free_j = (lambda q, t=DH[name]: dh_fk(t, q)), None
     lower, upper = robot.lower, robot.upper
     qs = [robot.random_q(rng) for _ in range(count)]
+    value = None if free_j is None else 0.3  # the locked joint's value (the peers' answers get it back)
     if free_j is not None:
-        value = 0.3
         for q in qs:
             q[free_j] = value
     targets = [fk(q) for q in qs]

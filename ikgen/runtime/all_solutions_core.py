@@ -6,7 +6,8 @@ compile), so one compiled call per target does all of it; ``all_locked_into`` is
 loop inlined within other limits (a locked joint: lower = upper), compiled on first use:
 
 1. the candidates: on an arm with a classified closed form and a full-pose target, each raw
-   answer of the family's ``<family>_all`` (moved a turn into the limits when one is needed);
+   answer of the family's ``<family>_all`` (moved a turn into the limits when one is needed),
+   but for the least-squares ones of a branch out of reach (flag -1.0, closed_form_pick);
    otherwise ``attempts`` starts drawn uniformly within the limits (splitmix64 from the seed);
 2. each candidate polished and confirmed by the loop (one DLS start, ``ip_each``): only an
    answer whose own FK meets the target within tol and which lies within the limits is kept
@@ -335,6 +336,8 @@ def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, para
                 start[i] = q0[i]
         elif use_closed_form:
             exact = raw_exact[k]
+            if exact < 0.0:  # least squares of a branch out of reach: no polish confirms it
+                continue
             inside = True
             for i in range(n):
                 start[i] = _into_limits(raw_q[k, i], lower[i], upper[i], continuous[i], revolute[i])

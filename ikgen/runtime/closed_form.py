@@ -35,6 +35,12 @@ from ikgen.runtime.subproblems import add, dot, mat, mat_t, neg, rot, sp1, sp3, 
 # |h . R5 h6|^2 above this: the wrist is near its singularity (axis 6 along axes 2-4) and
 # q2 + q3 + q4 comes from the turn of x normal to h instead of from R5 h6
 _WRIST_ALIGNED = 0.999
+# 1 - |h . R5 h6|^2 (sin^2 q5) below this: a least-squares elbow (sp3) may still be reached along
+# the wrist's continuum of q4, q6 splits, which moves where joints 2-3 must carry the wrist; so
+# ik_all polishes such a root. Of 3000 UR5 targets (a third within 1e-2 of q5 = 0 or pi), the 87
+# answers only that polish found all had |sin q5| < 1e-8; the 1306 polishes that failed (each
+# ~60 iterations) came from roots farther from alignment. Above it the branch is out of reach.
+_POLISH_ALIGNED = 1e-6
 
 
 @numba.njit(inline="always")
@@ -88,13 +94,15 @@ def _three_parallel(g, t0, t1, t2, p, store, out):
                 ct, st = sp1(h, x, rot(h1, c1, -s1, mat(r0, r1, r2, rot(h6, c6, -s6, rot(h5, c5, -s5, x)))))
             dvec = sub(sub(w1, o2), rot(h, ct, st, c4))
             ce, se, cf, sf, count3, exact3 = sp3(h, b, neg(a), math.sqrt(dot(dvec, dvec)))
+            flag = 1.0 if exact1 and exact5 and exact3 else (
+                0.0 if exact1 and 1.0 - along * along < _POLISH_ALIGNED else -1.0)
             for i3 in range(count3):
                 c3, s3 = (ce, se) if i3 == 0 else (cf, sf)
                 c2, s2 = sp1(h, add(a, rot(h, c3, s3, b)), dvec)
                 # joint 4 turns by theta - phi2 - phi3; joints 2-4 turn by s_i times their angle
                 c23, s23 = c2 * c3 - s2 * s3, s2 * c3 + c2 * s3
                 c4_, s4_ = ct * c23 + st * s23, st * c23 - ct * s23
-                store(out, count, exact1 and exact5 and exact3, (c1, c2, c3, c4_, c5, c6),
+                store(out, count, flag, (c1, c2, c3, c4_, c5, c6),
                       (s1, sg2 * s2, sg3 * s3, sg4 * s4_, s5, s6), 0)
                 count += 1
     return count

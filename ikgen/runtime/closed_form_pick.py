@@ -3,11 +3,14 @@ start, or as angles for the complete set), mirror them (a family solved on the r
 pick the one nearest q0 within the limits.
 
 A family's enumerator calls ``store(out, k, exact, cs, ss, prismatic)`` once per answer k, with
-cs, ss the 6 joints' cosines and sines (a prismatic joint, bit i of ``prismatic``: its value in
+``exact`` 1.0 (an exact answer), 0.0 (least squares, worth a polish: the loop may still reach
+the target from it) or -1.0 (least squares of a branch out of reach: no polish makes it an
+answer; for a start, the two kinds of least squares are alike; a bool is 1.0 or 0.0), cs, ss the 6 joints'
+cosines and sines (a prismatic joint, bit i of ``prismatic``: its value in
 cs[i], ss[i] unused). ``store_rows`` writes work rows for ``pick_nearest``: row k is
 work[14 k : 14 k + 14] = cos (6), sin (6), exact flag, distance to q0 (filled by pick_nearest).
 ``store_angles`` writes the complete set's arrays: q_out[k] the angles in (-pi, pi] (prismatic
-values as they are), exact_out[k] 1.0 or 0.0. Answers past layout.CLOSED_FORM_MAX_ANSWERS are
+values as they are), exact_out[k] that flag. Answers past layout.CLOSED_FORM_MAX_ANSWERS are
 dropped (no family has more).
 """
 from __future__ import annotations
@@ -56,7 +59,7 @@ def store_rows(out, k, exact, cs, ss, prismatic):
     for i in range(6):
         work[o + i] = cs[i]
         work[o + 6 + i] = ss[i]
-    work[o + 12] = 1.0 if exact else 0.0
+    work[o + 12] = 1.0 if exact > 0.0 else 0.0  # a start: exact or not (pick_nearest prefers exact)
 
 
 # atan on [0, 1]: Cephes' rational form (atan.c, S. L. Moshier), relative error below 4e-16
@@ -102,7 +105,7 @@ def store_angles(out, k, exact, cs, ss, prismatic):
     q_out, exact_out = out
     for i in range(6):
         q_out[k, i] = cs[i] if (prismatic >> i) & 1 else atan2_unit(ss[i], cs[i])
-    exact_out[k] = 1.0 if exact else 0.0
+    exact_out[k] = float(exact)
 
 
 @numba.njit(cache=True)

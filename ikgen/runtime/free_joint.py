@@ -232,7 +232,7 @@ def free_joint_seed(g, target, q0, locked, lower, upper, continuous, q, work):
     count, _ = _solve_locked(g, n, k, v, target, geometry, work[SPHERICAL_SIZE:o], q6, exact6)
     best, best_d, best_exact = -1, math.inf, False
     for a in range(count):
-        exact = exact6[a] != 0.0
+        exact = exact6[a] > 0.0
         if best_exact and not exact:
             continue
         d = 0.0

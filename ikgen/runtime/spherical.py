@@ -49,9 +49,11 @@ _PRISMATIC3 = 1 << 2  # joint 3 prismatic (closed_form_pick's bit mask)
 
 
 @numba.njit(inline="always")
-def _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, exact, store, out, count):
+def _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, out, count):
     """The wrist answers for one answer (q1, q2, q3) of the position, stored from index count;
-    returns the new count."""
+    returns the new count. position: the flag of (q1, q2, q3) (closed_form_pick): 1.0 exact, 0.0
+    approximate, -1.0 least squares (the wrist centre is out of this branch's reach whatever the
+    wrist does: no polish makes it an answer)."""
     h1, h2, h3, h4, h5, h6 = vec(g, 0), vec(g, 3), vec(g, 6), vec(g, 9), vec(g, 12), vec(g, 15)
     x4 = vec(g, 42)
     # Rw y = R3^T R2^T R1^T R y and Rw^T y = R^T R1 R2 R3 y
@@ -74,7 +76,7 @@ def _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, exact, store, out,
         if not prismatic3:
             z = rot(h3, c3, -s3, z)
         c4, s4 = sp1(h4, x4, z)
-        store(out, count, exact and exact5, (c1, c2, c3, c4, c5, c6), (s1, s2, s3, s4, s5, s6),
+        store(out, count, min(position, 1.0 if exact5 else 0.0), (c1, c2, c3, c4, c5, c6), (s1, s2, s3, s4, s5, s6),
               _PRISMATIC3 if prismatic3 else 0)
         count += 1
     return count
@@ -102,7 +104,8 @@ def _spherical(g, variant, t0, t1, t2, p, store, out):
             for i3 in range(count3):
                 c3, s3 = (cc, sc) if i3 == 0 else (cd, sd)
                 c2, s2 = sp1(h2, add(sub(o3, o2), rot(h3, c3, s3, sub(c, o3))), w1)
-                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, False, exact1 and exact3, store, out, count)
+                position = 1.0 if exact1 and exact3 else -1.0
+                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, False, position, store, out, count)
     elif variant == TWO_INTERSECTING or variant == TWO_INTERSECTING_PRISMATIC:
         wp = sub(w, p12)
         r = math.sqrt(dot(wp, wp))
@@ -128,14 +131,14 @@ def _spherical(g, variant, t0, t1, t2, p, store, out):
             c1a, s1a, c2a, s2a, c1b, s1b, c2b, s2b, count12, exact12 = sp2(neg(h1), wp, h2, v)
             for i12 in range(count12):
                 c1, s1, c2, s2 = (c1a, s1a, c2a, s2a) if i12 == 0 else (c1b, s1b, c2b, s2b)
-                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, exact3 and exact12, store, out,
-                               count)
+                position = 1.0 if exact3 and exact12 else -1.0
+                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, out, count)
     else:
         sols, n5, exact5 = sp5(sub(o1, o2), neg(h1), sub(w, o1), h2, sub(o3, o2), h3, sub(c, o3))
         for i in range(n5):
             o = 6 * i
             count = _wrist(g, r0, r1, r2, sols[o], sols[o + 1], sols[o + 2], sols[o + 3], sols[o + 4], sols[o + 5],
-                           False, exact5, store, out, count)
+                           False, 1.0 if exact5 else 0.0, store, out, count)  # sp5's roots: polished
     return count
 
 

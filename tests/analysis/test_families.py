@@ -153,12 +153,12 @@ def test_a_random_chain_of_each_family_has_every_answer(family, tmp_path):
             shifted = np.where(~prismatic & (shifted < lower), shifted + 2 * PI, shifted)
             if np.all((shifted >= lower) & (shifted <= upper)):
                 dist = np.sum(np.where(prismatic, 0.5 * (shifted - q0) ** 2, 1 - np.cos(shifted - q0)))
-                inside.append((-ex, dist, shifted, ex))  # exact answers first, then the nearest
+                inside.append((-float(ex > 0), dist, shifted, ex))  # exact answers first, then the nearest
         assert found == bool(inside)
         if inside:
             *_, best, ex = min(inside, key=lambda item: item[:2])
             assert np.abs(q - best).max() < 1e-9
-            assert ex == 0.0 or np.abs(dh_fk(rows, q) - T).max() < 1e-10
+            assert ex <= 0.0 or np.abs(dh_fk(rows, q) - T).max() < 1e-10
 
 
 @pytest.mark.slow  # compiles the robots' family solvers

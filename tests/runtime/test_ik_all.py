@@ -209,3 +209,43 @@ def test_a_target_ik_solves_never_yields_an_empty_set(panda):
         for a in s.q:
             assert pose_error(panda_fk(a), T) < 1e-9
     assert fallbacks > 0  # the fallback was exercised
+
+
+@pytest.mark.slow  # compiles two robots' solvers
+@pytest.mark.parametrize("name", ["ur5_urdf", "puma560"])  # the Stanford arm's prismatic joint: hardly any
+def test_a_root_flagged_out_of_reach_adds_no_answer(name):
+    """ik_all skips a closed-form root flagged -1.0 (the least squares of a branch out of reach)
+    instead of polishing it. Justified where it is: away from the wrist singularity, the loop
+    started from every such root (within the limits) either fails or lands on an exact root's
+    answer, never on another one (targets of random configurations, and some moved out toward or
+    past the edge of the reach)."""
+    import importlib
+
+    from ikgen.runtime.all_solutions_core import _into_limits
+
+    module = importlib.import_module(f"generated.{name}")
+    robot = module.robot
+    rng = np.random.default_rng(11)
+    prismatic = ~np.array(module.REVOLUTE)
+    q_raw, flags = np.zeros((8, 6)), np.zeros(8)
+    flagged = 0
+    for k in range(300):
+        q_true = robot.random_q(rng)
+        if abs(math.sin(q_true[4])) < 1e-3:
+            continue
+        target = robot.fk(q_true)
+        if k % 2:  # some targets near or past the edge of the reach, where branches leave it
+            target[:3, 3] *= rng.uniform(0.9, 1.3)
+        count = module.closed_form_all(module.CLOSED_FORM_GEOMETRY, target, q_raw, flags)
+        exact = [q for q, f in zip(q_raw[:count], flags[:count]) if f == 1.0]
+        for q, f in zip(q_raw[:count], flags[:count]):
+            start = np.array([_into_limits(q[i], robot.lower[i], robot.upper[i], False, not prismatic[i])
+                              for i in range(6)])
+            if f != -1.0 or np.isnan(start).any():
+                continue
+            flagged += 1
+            result = robot.ik(target, q0=start, closed_form=False, start_table=False, max_restarts=0, max_iter=100)
+            if result.converged:
+                assert min(np.abs(np.where(prismatic, result.q - e, _wrapped(result.q - e))).max()
+                           for e in exact) < 1e-6
+    assert flagged > 20  # the property was tested on many such roots

@@ -41,6 +41,8 @@ def is_real(value) -> bool:
 
 def is_int(value) -> bool:
     """An integer that is not a bool."""
+    if type(value) is int:  # the common case, without the numbers ABC's check
+        return True
     return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
 
 
@@ -49,6 +51,8 @@ def as_real(value) -> float | None:
     """value as a float, or None when it is no real number: a bool, a string, None, a complex, or
     an int / Fraction beyond the float range. A Fraction, a Decimal and numpy scalars convert
     with one correct rounding, so the same value in any of these types gives the same float."""
+    if type(value) is float:  # the common case, without the numbers ABC's check
+        return value
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, decimal.Decimal)):
         return None
     try:
@@ -304,7 +308,14 @@ class IKOptions:
         for name in changes:
             if name not in OPTION_NAMES:
                 raise unknown_option(name, "IKOptions")
-        return dataclasses.replace(self, **changes)
+        return self._with(changes)
+
+    def _with(self, changes: dict) -> IKOptions:
+        """A validated copy with ``changes`` (names already checked): the fields as keywords, then
+        ``changes`` over them (dataclasses.replace does the same, with a slower walk over the fields)."""
+        values = {name: getattr(self, name) for name in OPTION_NAMES}
+        values.update(changes)
+        return IKOptions(**values)
 
     def to_arrays(self, task_dim: int, robot=None) -> tuple[np.ndarray, np.ndarray]:
         """(params, iparams) for the jitted loop (see ikgen.runtime.loop): params = [tol, damping,
@@ -346,8 +357,21 @@ def unknown_option(name: str, caller: str, accepted=OPTION_NAMES) -> SolverInput
 def keyword_items(changes: dict) -> tuple:
     """The keywords of a call as a memo key: ((name, type, value), ...). The type is part of the
     key because equal values of different types are different requests: True == 1 == 1.0, but
-    max_iter=True and seed=3.0 are refused while max_iter=1 and seed=3 are not."""
-    return tuple((name, type(value), value) for name, value in changes.items())
+    max_iter=True and seed=3.0 are refused while max_iter=1 and seed=3 are not. A numpy array, a
+    list or a dict (rest=, weights=, locked=) enters by its contents as they are now (``_content``),
+    so a call that passes the same posture array each time finds its packed options."""
+    return tuple((name, type(value), _content(value)) for name, value in changes.items())
+
+
+def _content(value):
+    """value itself, or for an array, a list or a dict a hashable copy of its contents now."""
+    if isinstance(value, np.ndarray):  # (an object array's bytes are references: no key)
+        return value if value.dtype.hasobject else (value.dtype.str, value.shape, value.tobytes())
+    if isinstance(value, list):
+        return tuple(_content(v) for v in value)
+    if isinstance(value, dict):
+        return tuple((k, type(v), _content(v)) for k, v in value.items())
+    return value
 
 
 def merged(options, changes: dict, caller: str, accepted=OPTION_NAMES) -> IKOptions:
@@ -360,4 +384,4 @@ def merged(options, changes: dict, caller: str, accepted=OPTION_NAMES) -> IKOpti
     for name in changes:
         if name not in accepted:
             raise unknown_option(name, caller, accepted)
-    return dataclasses.replace(options, **changes) if changes else options
+    return options._with(changes) if changes else options

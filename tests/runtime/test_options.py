@@ -131,6 +131,21 @@ def test_weights_changed_in_place_between_calls_are_seen(planar2r):
     assert not same(first, masked)
 
 
+def test_an_array_keyword_is_packed_once_per_contents(planar2r):
+    """A posture or weights array passed as a keyword on every call finds its packed options by
+    its contents (no validation or packing per call); the same contents as a list or tuple too."""
+    weights = np.array([1.0, 0.5])
+    packed = planar2r.packed_options(weights=weights)
+    assert planar2r.packed_options(weights=weights)[0] is packed[0]
+    assert planar2r.packed_options(weights=weights.copy())[0] is packed[0]  # another array, same values
+    assert planar2r.packed_options(weights=[1.0, 0.5])[0] is packed[0]
+    weights[1] = 0.25  # changed in place: other contents, other options
+    assert planar2r.packed_options(weights=weights)[0] is not packed[0]
+    assert planar2r.packed_options(weights=weights)[0][4:].tolist() == [1.0, 0.25]
+    # the same values as another dtype are another request (validated on their own)
+    assert planar2r.packed_options(weights=np.array([1, 1]))[0][4:].tolist() == [1.0, 1.0]
+
+
 def test_keywords_override_the_options_object(ur5):
     (target, q0), = problems(ur5, 1)
     base = IKOptions(max_iter=40, max_restarts=0, closed_form=False)

@@ -114,7 +114,12 @@ def _clearly_regular(J, n, big, work):
             f = work[r * n + k] * inv
             for c in range(k + 1, n):
                 work[r * n + c] -= f * work[k * n + c]
-    return abs(det) >= 2.0 * n * SINGULAR_PIVOT * big * math.sqrt(frob) ** (n - 1)
+    # |det| >= 2 n SINGULAR_PIVOT big |J|_F^(n - 1), squared (no square root or pow)
+    bound = 2.0 * n * SINGULAR_PIVOT * big
+    rhs = bound * bound
+    for _ in range(n - 1):
+        rhs *= frob
+    return det * det >= rhs
 
 
 @numba.njit(cache=True)
@@ -131,10 +136,15 @@ def _singular(J, m, n, work, lower, upper):
     if free != m:
         return False
     big = 0.0
-    for r in range(m):
-        for c in range(n):
-            if lower[c] != upper[c]:
+    if free == n:  # no joint locked: every column
+        for r in range(m):
+            for c in range(n):
                 big = max(big, abs(J[r, c]))
+    else:
+        for r in range(m):
+            for c in range(n):
+                if lower[c] != upper[c]:
+                    big = max(big, abs(J[r, c]))
     if big == 0.0:
         return True
     if free == n and _clearly_regular(J, n, big, work):
@@ -207,14 +217,15 @@ def _distance(q, q0, n, continuous, metric, metric_w):
     return math.sqrt(d) if metric == 1 else d
 
 
-@numba.njit(cache=True)
-def _before(a, ma, b, mb, n):
-    """Row a sorts before row b: smaller distance, then lexicographic q."""
-    if ma[0] != mb[0]:
-        return ma[0] < mb[0]
+@numba.njit(inline="always")
+def _before(tmp_q, tmp_m, q_out, meta, j, n):
+    """The row held in (tmp_q, tmp_m) sorts before row j: smaller distance, then lexicographic q
+    (rows indexed in place: a row view per comparison cost more than the sort's arithmetic)."""
+    if tmp_m[0] != meta[j, 0]:
+        return tmp_m[0] < meta[j, 0]
     for i in range(n):
-        if abs(a[i] - b[i]) > _LEX_TOL:
-            return a[i] < b[i]
+        if abs(tmp_q[i] - q_out[j, i]) > _LEX_TOL:
+            return tmp_q[i] < q_out[j, i]
     return False
 
 
@@ -222,12 +233,14 @@ def _before(a, ma, b, mb, n):
 def _sort(q_out, meta, count, n, tmp_q, tmp_m):
     """Insertion sort of the first count rows (a few answers; turns=True: a few hundred)."""
     for k in range(1, count):
+        if not _before_row(q_out, meta, k, k - 1, n):
+            continue  # already in place (most rows: the answers come nearly sorted)
         for i in range(n):
             tmp_q[i] = q_out[k, i]
         for c in range(8):
             tmp_m[c] = meta[k, c]
         j = k - 1
-        while j >= 0 and _before(tmp_q, tmp_m, q_out[j], meta[j], n):
+        while j >= 0 and _before(tmp_q, tmp_m, q_out, meta, j, n):
             for i in range(n):
                 q_out[j + 1, i] = q_out[j, i]
             for c in range(8):
@@ -237,6 +250,44 @@ def _sort(q_out, meta, count, n, tmp_q, tmp_m):
             q_out[j + 1, i] = tmp_q[i]
         for c in range(8):
             meta[j + 1, c] = tmp_m[c]
+
+
+@numba.njit(cache=True)
+def _sort_indexed(q_out, meta, count, n, order, spare_q, spare_m):
+    """_sort's order by an insertion sort of row indices (order: float64[>= count]), then each row
+    moved once through the spare rows (>= count of them): the same stable order, without a row
+    move per shift (the UR5's 7 answers: ~0.5 us in place)."""
+    for k in range(count):
+        order[k] = k
+    for k in range(1, count):
+        v = order[k]
+        j = k - 1
+        while j >= 0 and _before_row(q_out, meta, int(v), int(order[j]), n):
+            order[j + 1] = order[j]
+            j -= 1
+        order[j + 1] = v
+    for k in range(count):
+        r = int(order[k])
+        for i in range(n):
+            spare_q[k, i] = q_out[r, i]
+        for c in range(8):
+            spare_m[k, c] = meta[r, c]
+    for k in range(count):
+        for i in range(n):
+            q_out[k, i] = spare_q[k, i]
+        for c in range(8):
+            meta[k, c] = spare_m[k, c]
+
+
+@numba.njit(inline="always")
+def _before_row(q_out, meta, a, b, n):
+    """Row a sorts before row b (as _before, both in place)."""
+    if meta[a, 0] != meta[b, 0]:
+        return meta[a, 0] < meta[b, 0]
+    for i in range(n):
+        if abs(q_out[a, i] - q_out[b, i]) > _LEX_TOL:
+            return q_out[a, i] < q_out[b, i]
+    return False
 
 
 @numba.njit(cache=True)
@@ -372,7 +423,10 @@ def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, para
     written = min(rows, q_out.shape[0])
     for k in range(written):
         meta[k, 0] = _distance(q_out[k], q0, n, continuous, metric, metric_w) if have_q0 else 0.0
-    _sort(q_out, meta, written, n, start, work[0:8])
+    if written <= work.shape[0] and written <= base.shape[0]:  # the distinct answers are expanded: base is spare
+        _sort_indexed(q_out, meta, written, n, work, base, base_meta)
+    else:  # many turns (turns=True): in place
+        _sort(q_out, meta, written, n, start, work[0:8])
     summary[0] = 1.0 if (use_closed_form and not missed and not singular) else 0.0
     summary[1] = 1.0 if singular else 0.0
     summary[2] = candidates

@@ -3,7 +3,7 @@
 # Source: robots/gen3_mjcf.yaml
 # Regenerate: ikgen build robots/gen3_mjcf.yaml
 # format: 2 | source-sha256: 17dc4fa44e61d42ee955bf91403011bc7e3e4d7fc23d0175d7eb30ac0308a1f2 | runtime-sha256: c1754bc025a5d080c93ec6c1257746e71601fb3c61b5e5e92b8a8d50b69c88be
-# file-sha256: 3c82e9ba755f1738f2c33d6757cada1d5a69f169186d35403672972873a05351
+# file-sha256: b5a85482aa438476b6bfa6e63a4262ee28a246588df0403c8f423485e53fb05d
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'gen3_mjcf': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4)."""
 import math
@@ -1016,24 +1016,30 @@ def all_locked_into(target, q0, lower, upper, continuous, params, params_full, i
 # all_into with its arrays passed by address (ikgen.runtime.all_solutions_core has the layout): the
 # call ik_all and robot.all_solver make, ints where all_into takes 20 arrays
 @numba.njit(cache=True)
-def all_at(target, q0, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
+def all_at(target, q0, dest, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
     """all_into(target, q0, ...) with lower, upper, params, params_full, aparams, metric_w read from
     the settings at settings_at, ip_each and ip_full from the int64 iparams at iparams_at, continuous
     from the bool array at continuous_at and the buffers (base_rows and rows rows) from buffers_at:
     data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process). Returns all_into's count, or -2 when q0 is not
-    finite or not within the limits (nothing written)."""
+    (unchecked: another address crashes the process). dest (k, DOF): the first answers are copied
+    there too (k = 0: none; all_solver.into's array, so that Python copies nothing). Returns
+    all_into's count, or -2 when q0 is not finite or not within the limits (nothing written)."""
     lower, upper, params, params_full, aparams, metric_w = _all_solutions.settings_at(settings_at, 7, 6)
     continuous = _bools_at(continuous_at, 7)
     if q0.shape[0] != 7 or not _all_solutions.q0_within(q0, 7, lower, upper, continuous):
         return -2
     ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary = _all_solutions.buffers_at(
         buffers_at, WORKSPACE_SIZE, 7, base_rows, rows)
-    return all_into(target, q0, lower, upper, continuous, params, params_full,
-                    _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
-                    _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
-                    metric_w, ws, _floats_at(buffers_at, (0, 7 + 1)), raw_q, raw_exact, base, base_meta, q_out,
-                    meta, summary)
+    count = all_into(target, q0, lower, upper, continuous, params, params_full,
+                     _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
+                     _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
+                     metric_w, ws, _floats_at(buffers_at, (0, 7 + 1)), raw_q, raw_exact, base, base_meta, q_out,
+                     meta, summary)
+    if dest.shape[1] == 7:
+        for k in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
+            for i in range(7):
+                dest[k, i] = q_out[k, i]
+    return count
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).

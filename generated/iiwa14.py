@@ -3,7 +3,7 @@
 # Source: robots/iiwa14.yaml
 # Regenerate: ikgen build robots/iiwa14.yaml
 # format: 2 | source-sha256: dc8ac240c08af6395d0bdab6d550d812eb796c816b7a6c10d39fffbe2c453880 | runtime-sha256: c1754bc025a5d080c93ec6c1257746e71601fb3c61b5e5e92b8a8d50b69c88be
-# file-sha256: e009f4e5780bd3d66ca280ac2b92289b7122ef943c9d938526a4ab52c834a9fe
+# file-sha256: 7cce7d72fc6a94f9b839ac492d2fc76b35079c65a8c1681261d348b1279b6fe2
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'iiwa14': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4). Free-joint closed form: A1 locked -> spherical_two_intersecting; A2 locked -> spherical_two_intersecting; A3 locked -> spherical_two_intersecting; A4 locked -> spherical; A5 locked -> spherical_two_intersecting_mirrored; A6 locked -> spherical_two_intersecting_mirrored; A7 locked -> spherical_two_intersecting_mirrored."""
 import math
@@ -943,24 +943,30 @@ def all_free_into(target, q0, lower, upper, continuous, params, params_full, ip_
 # all_into with its arrays passed by address (ikgen.runtime.all_solutions_core has the layout): the
 # call ik_all and robot.all_solver make, ints where all_into takes 20 arrays
 @numba.njit(cache=True)
-def all_at(target, q0, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
+def all_at(target, q0, dest, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
     """all_into(target, q0, ...) with lower, upper, params, params_full, aparams, metric_w read from
     the settings at settings_at, ip_each and ip_full from the int64 iparams at iparams_at, continuous
     from the bool array at continuous_at and the buffers (base_rows and rows rows) from buffers_at:
     data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process). Returns all_into's count, or -2 when q0 is not
-    finite or not within the limits (nothing written)."""
+    (unchecked: another address crashes the process). dest (k, DOF): the first answers are copied
+    there too (k = 0: none; all_solver.into's array, so that Python copies nothing). Returns
+    all_into's count, or -2 when q0 is not finite or not within the limits (nothing written)."""
     lower, upper, params, params_full, aparams, metric_w = _all_solutions.settings_at(settings_at, 7, 6)
     continuous = _bools_at(continuous_at, 7)
     if q0.shape[0] != 7 or not _all_solutions.q0_within(q0, 7, lower, upper, continuous):
         return -2
     ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary = _all_solutions.buffers_at(
         buffers_at, WORKSPACE_SIZE, 7, base_rows, rows)
-    return all_into(target, q0, lower, upper, continuous, params, params_full,
-                    _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
-                    _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
-                    metric_w, ws, _floats_at(buffers_at, (0, 7 + 1)), raw_q, raw_exact, base, base_meta, q_out,
-                    meta, summary)
+    count = all_into(target, q0, lower, upper, continuous, params, params_full,
+                     _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
+                     _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
+                     metric_w, ws, _floats_at(buffers_at, (0, 7 + 1)), raw_q, raw_exact, base, base_meta, q_out,
+                     meta, summary)
+    if dest.shape[1] == 7:
+        for k in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
+            for i in range(7):
+                dest[k, i] = q_out[k, i]
+    return count
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).

@@ -3,7 +3,7 @@
 # Source: robots/planar3r.yaml
 # Regenerate: ikgen build robots/planar3r.yaml
 # format: 2 | source-sha256: cb84712e19809b6150b54c33afa8f0101016a08ab4dd331a2d09a5ee594bc798 | runtime-sha256: c1754bc025a5d080c93ec6c1257746e71601fb3c61b5e5e92b8a8d50b69c88be
-# file-sha256: 10d463534853e9f83d2264e293cbb9fd5d213cdf6d0cf941951a5a90a9350042
+# file-sha256: 4175a87d26464286a96573045408df84a5fdb06bfaa5df35211548f1ac5650ce
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'planar3r': 3 revolute joint(s); task = (x, y)."""
 import math
@@ -593,24 +593,30 @@ def all_locked_into(target, q0, lower, upper, continuous, params, params_full, i
 # all_into with its arrays passed by address (ikgen.runtime.all_solutions_core has the layout): the
 # call ik_all and robot.all_solver make, ints where all_into takes 20 arrays
 @numba.njit(cache=True)
-def all_at(target, q0, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
+def all_at(target, q0, dest, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
     """all_into(target, q0, ...) with lower, upper, params, params_full, aparams, metric_w read from
     the settings at settings_at, ip_each and ip_full from the int64 iparams at iparams_at, continuous
     from the bool array at continuous_at and the buffers (base_rows and rows rows) from buffers_at:
     data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
-    (unchecked: another address crashes the process). Returns all_into's count, or -2 when q0 is not
-    finite or not within the limits (nothing written)."""
+    (unchecked: another address crashes the process). dest (k, DOF): the first answers are copied
+    there too (k = 0: none; all_solver.into's array, so that Python copies nothing). Returns
+    all_into's count, or -2 when q0 is not finite or not within the limits (nothing written)."""
     lower, upper, params, params_full, aparams, metric_w = _all_solutions.settings_at(settings_at, 3, 2)
     continuous = _bools_at(continuous_at, 3)
     if q0.shape[0] != 3 or not _all_solutions.q0_within(q0, 3, lower, upper, continuous):
         return -2
     ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary = _all_solutions.buffers_at(
         buffers_at, WORKSPACE_SIZE, 3, base_rows, rows)
-    return all_into(target, q0, lower, upper, continuous, params, params_full,
-                    _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
-                    _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
-                    metric_w, ws, _floats_at(buffers_at, (0, 3 + 1)), raw_q, raw_exact, base, base_meta, q_out,
-                    meta, summary)
+    count = all_into(target, q0, lower, upper, continuous, params, params_full,
+                     _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
+                     _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
+                     metric_w, ws, _floats_at(buffers_at, (0, 3 + 1)), raw_q, raw_exact, base, base_meta, q_out,
+                     meta, summary)
+    if dest.shape[1] == 3:
+        for k in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
+            for i in range(3):
+                dest[k, i] = q_out[k, i]
+    return count
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).

@@ -286,7 +286,7 @@ class AllSolver:
     """
 
     __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_complete", "_cont_at", "_entry", "_fast",
-                 "_geometry", "_ip_at", "_keywords", "_label", "_method", "_pool", "_q0", "_q_width",
+                 "_geometry", "_ip_at", "_keywords", "_label", "_method", "_no_dest", "_pool", "_q0", "_q_width",
                  "_target_strides", "robot")
 
     def __init__(self, robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
@@ -327,6 +327,7 @@ class AllSolver:
         self._target_strides = (32, 8) if robot.task == "pose" else _VECTOR_STRIDES
         self._q0 = robot.default_q0
         self._q_width = (robot.dof,)
+        self._no_dest = np.empty((0, robot.dof))  # all_at's dest when nothing is copied
         form = module.CLOSED_FORM
         self._method = f"closed_form:{form}"
         # an exact family lists every branch; a search family's roots may miss one
@@ -345,10 +346,13 @@ class AllSolver:
         self._entry = _entry_point(self.robot, dispatcher, args)
         return count
 
-    def _run(self, target, q0):
+    def _run(self, target, q0, dest=None):
         """(buffers, count) of one all_at call, or None when the request needs ik_all's checked
         path (a target of another size, not a proper pose, q0 not finite or outside the limits).
-        The caller reads the buffers, then gives them back to the pool."""
+        The caller reads the buffers, then gives them back to the pool. dest: a C-contiguous
+        float64 (k, n) array the first k answers are copied into as well (None: no copy)."""
+        if dest is None:
+            dest = self._no_dest
         pool = self._pool
         try:
             b = pool.pop()
@@ -359,10 +363,10 @@ class AllSolver:
         else:
             at = self._at_q0
         try:
-            count = self._entry(target, q0, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+            count = self._entry(target, q0, dest, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
             while count > b.rows:  # more answers than rows (turns=True): again with room for them
                 b = _Buffers(self.robot, b.base_rows, count)
-                count = self._entry(target, q0, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+                count = self._entry(target, q0, dest, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
         except ValueError:  # an array of the wrong size (a (k, 4) target): the checked path says which
             pool.append(b)
             return None
@@ -404,17 +408,15 @@ class AllSolver:
     def into(self, target, q0, q_out) -> int:
         """Every answer into q_out (k_max, n), nearest q0 first; their number (see the class docstring)."""
         if not (type(q_out) is _ndarray and q_out.dtype is _F64 and q_out.ndim == 2
-                and q_out.shape[1] == self._q_width[0] and q_out.flags.c_contiguous and q_out.flags.writeable):
+                and q_out.shape[1] == self._q_width[0] and q_out.flags.carray):
             raise SolverInputError(f"q_out: expected a writeable C-contiguous float64 array of shape (k_max, "
                                    f"{self._q_width[0]}), found {describe_array(q_out)}")
         if (self._fast and self._accept is None and type(target) is _ndarray and target.dtype is _F64
                 and target.strides == self._target_strides
                 and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
-            out = self._run(target, q0)
+            out = self._run(target, q0, q_out)  # the answers are copied into q_out in the compiled call
             if out is not None:
                 b, count = out
-                w = min(count, q_out.shape[0])
-                q_out[:w] = b.q_out[:w]
                 pool = self._pool
                 if len(pool) < _POOL_SIZE:
                     pool.append(b)

@@ -3,7 +3,7 @@
 # Source: robots/iiwa14.yaml
 # Regenerate: ikgen build robots/iiwa14.yaml
 # format: 2 | source-sha256: dc8ac240c08af6395d0bdab6d550d812eb796c816b7a6c10d39fffbe2c453880 | runtime-sha256: c1754bc025a5d080c93ec6c1257746e71601fb3c61b5e5e92b8a8d50b69c88be
-# file-sha256: 7cce7d72fc6a94f9b839ac492d2fc76b35079c65a8c1681261d348b1279b6fe2
+# file-sha256: 2ef0664e53196d3abc9a44f79503298df6a6c172f888846a478fe8783abdba94
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'iiwa14': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4). Free-joint closed form: A1 locked -> spherical_two_intersecting; A2 locked -> spherical_two_intersecting; A3 locked -> spherical_two_intersecting; A4 locked -> spherical; A5 locked -> spherical_two_intersecting_mirrored; A6 locked -> spherical_two_intersecting_mirrored; A7 locked -> spherical_two_intersecting_mirrored."""
 import math
@@ -938,6 +938,40 @@ def all_free_into(target, q0, lower, upper, continuous, params, params_full, ip_
                                                          (FREE_JOINT_GEOMETRY, free)),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, 6, 7),
         ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
+
+
+@numba.njit(cache=True)
+def all_free_at(target, q0, dest, free, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
+    """all_free_into with the settings and buffers by address, as all_at reads them (the same
+    contract); free as all_free_into's, with free[0] = k a joint of FREE_JOINTS and free[1] = v
+    within its limits (the caller checks both). Joint k is held at v (its limits v, v; q0's value
+    replaced by v) and the free-joint closed form gives the candidates. Returns the count, -2 when
+    q0 is not finite or not within the limits (nothing written)."""
+    lower0, upper0, params, params_full, aparams0, metric_w = _all_solutions.settings_at(settings_at, 7, 6)
+    continuous0 = _bools_at(continuous_at, 7)
+    if q0.shape[0] != 7 or not _all_solutions.q0_within(q0, 7, lower0, upper0, continuous0):
+        return -2
+    k = int(free[0])
+    v = free[1]
+    lower, upper, continuous = lower0.copy(), upper0.copy(), continuous0.copy()
+    start, aparams = q0.copy(), aparams0.copy()
+    lower[k] = v
+    upper[k] = v
+    continuous[k] = False
+    start[k] = v
+    aparams[5] = 1.0  # the locked chain's closed form (the arm itself has none)
+    ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary = _all_solutions.buffers_at(
+        buffers_at, WORKSPACE_SIZE, 7, base_rows, rows)
+    count = all_free_into(target, start, lower, upper, continuous, params, params_full,
+                          _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
+                          _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
+                          metric_w, ws, _floats_at(buffers_at, (0, 7 + 1)), raw_q, raw_exact, base, base_meta,
+                          q_out, meta, summary, free)
+    if dest.shape[1] == 7:
+        for a in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
+            for i in range(7):
+                dest[a, i] = q_out[a, i]
+    return count
 
 
 # all_into with its arrays passed by address (ikgen.runtime.all_solutions_core has the layout): the

@@ -3,7 +3,7 @@
 # Source: robots/panda_mjcf.yaml
 # Regenerate: ikgen build robots/panda_mjcf.yaml
 # format: 2 | source-sha256: 712cb94821d7c0fee790c23e3db324ab5363dda82413c1d600bbc1e5f8b8e60c | runtime-sha256: c1754bc025a5d080c93ec6c1257746e71601fb3c61b5e5e92b8a8d50b69c88be
-# file-sha256: 94efb2bbeaaa428f7828983c3d176ecfe436857b43c6c8dc5219c39b7f3858cf
+# file-sha256: 98a50c064d7c544fbabfe047ab747a61afefdac52dd0c65d65d05347f1045ea2
 # --------------------------------------------------------------------------------------------------
 """Kinematic kernels for 'panda_mjcf': 7 revolute joint(s); task = the full pose T_base_tool of the tool frame (4x4). Free-joint closed form: joint4 locked -> spherical_mirrored; joint5 locked -> spherical_mirrored; joint6 locked -> spherical_two_intersecting_mirrored; joint7 locked -> spherical_two_intersecting_mirrored."""
 import math
@@ -1011,6 +1011,40 @@ def all_free_into(target, q0, lower, upper, continuous, params, params_full, ip_
                                                          (FREE_JOINT_GEOMETRY, free)),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, 6, 7),
         ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
+
+
+@numba.njit(cache=True)
+def all_free_at(target, q0, dest, free, settings_at, iparams_at, continuous_at, buffers_at, base_rows, rows):
+    """all_free_into with the settings and buffers by address, as all_at reads them (the same
+    contract); free as all_free_into's, with free[0] = k a joint of FREE_JOINTS and free[1] = v
+    within its limits (the caller checks both). Joint k is held at v (its limits v, v; q0's value
+    replaced by v) and the free-joint closed form gives the candidates. Returns the count, -2 when
+    q0 is not finite or not within the limits (nothing written)."""
+    lower0, upper0, params, params_full, aparams0, metric_w = _all_solutions.settings_at(settings_at, 7, 6)
+    continuous0 = _bools_at(continuous_at, 7)
+    if q0.shape[0] != 7 or not _all_solutions.q0_within(q0, 7, lower0, upper0, continuous0):
+        return -2
+    k = int(free[0])
+    v = free[1]
+    lower, upper, continuous = lower0.copy(), upper0.copy(), continuous0.copy()
+    start, aparams = q0.copy(), aparams0.copy()
+    lower[k] = v
+    upper[k] = v
+    continuous[k] = False
+    start[k] = v
+    aparams[5] = 1.0  # the locked chain's closed form (the arm itself has none)
+    ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary = _all_solutions.buffers_at(
+        buffers_at, WORKSPACE_SIZE, 7, base_rows, rows)
+    count = all_free_into(target, start, lower, upper, continuous, params, params_full,
+                          _ints_at(iparams_at, _all_solutions.AT_IPARAMS),
+                          _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
+                          metric_w, ws, _floats_at(buffers_at, (0, 7 + 1)), raw_q, raw_exact, base, base_meta,
+                          q_out, meta, summary, free)
+    if dest.shape[1] == 7:
+        for a in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
+            for i in range(7):
+                dest[a, i] = q_out[a, i]
+    return count
 
 
 # all_into with its arrays passed by address (ikgen.runtime.all_solutions_core has the layout): the

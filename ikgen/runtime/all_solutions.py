@@ -399,6 +399,72 @@ class AllSolver:
                 return AllSolutions(q, meta, False, singular == 1.0, "sampling", None, int(candidates))
         return _checked(self.robot, target, q0, accept, self._keywords)
 
+    def _solve_free(self, target, q0, accept, free):
+        """ik_all(target, q0, free={name: v}) in one all_free_at call: a C-contiguous float64 pose, q0
+        None or a float64 (n,) array, one joint of the module's FREE_JOINTS at a finite float or int
+        value within its limits. None for anything else (ik_all's checked path, which says what is
+        wrong), or when the compiled call finds q0 not within the limits."""
+        robot = self.robot
+        if not (self._fast and type(free) is dict and len(free) == 1 and type(target) is _ndarray
+                and target.dtype is _F64 and target.strides == self._target_strides
+                and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
+            return None
+        (name, value), = free.items()
+        lockable = _lockable(robot)
+        joint = lockable.get(name) if type(name) is str else None
+        if joint is None or type(value) not in (float, int):
+            return None
+        k, family = joint
+        v = float(value)
+        if not robot.lower[k] <= v <= robot.upper[k]:  # (NaN fails too)
+            return None
+        free_pool = robot.__dict__.setdefault("_free_buffers", [])
+        try:
+            buf = free_pool.pop()
+        except IndexError:
+            buf = np.empty(layout.FREE_BUFFER)
+        buf[0], buf[1], buf[2] = k, v, 0.0
+        pool = self._pool
+        try:
+            b = pool.pop()
+        except IndexError:
+            b = _Buffers(robot, self._base_rows, self._base_rows)
+        at, start = (self._at_none, self._q0) if q0 is None else (self._at_q0, q0)
+        try:
+            entry = robot.__dict__.get("_all_free_at_entry") or self._first_free_entry
+            count = entry(target, start, self._no_dest, buf, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+            while count > b.rows:  # more answers than rows (turns=True): again with room for them
+                b = _Buffers(robot, b.base_rows, count)
+                count = entry(target, start, self._no_dest, buf, at, self._ip_at, self._cont_at, b.at, b.base_rows,
+                              b.rows)
+            holds = buf[2] == 1.0
+            if count < 0:
+                return None
+            q, meta = b.q_out[:count].copy(), b.meta[:count].copy()
+            complete, singular, _, _, _, closed = b.flags.tolist()
+        except ValueError:  # an array of the wrong size: the checked path says which
+            return None
+        except ZeroDivisionError:
+            raise divides_by_zero() from None
+        finally:
+            if len(pool) < _POOL_SIZE:
+                pool.append(b)
+            if len(free_pool) < _POOL_SIZE:
+                free_pool.append(buf)
+        if accept is not None:
+            q, meta = _filtered(robot, q, meta, accept)
+        method = f"free_joint:{name}" + (f":closed_form:{family}" if closed == 1.0 else "")
+        return AllSolutions(q, meta, complete=bool(holds and complete == 1.0), singular=singular == 1.0,
+                            method=method)
+
+    def _first_free_entry(self, *args):
+        """The robot's first fast free-joint call: numba's dispatcher, then its compiled entry point."""
+        dispatcher = self.robot.module.all_free_at
+        count = dispatcher(*args)
+        entry = compiled_entry(dispatcher, args)
+        self.robot._all_free_at_entry = dispatcher if entry is None else entry
+        return count
+
     def solve(self, target, q0=None) -> AllSolutions:
         """robot.ik_all(target, q0=q0) with the bound settings (see the class docstring)."""
         return self._solve(target, q0, self._accept)
@@ -426,6 +492,18 @@ class AllSolver:
         w = min(count, q_out.shape[0])
         q_out[:w] = q[:w]
         return count
+
+
+def _lockable(robot) -> dict:
+    """{joint name: (index, family)} of the joints of the robot's FREE_JOINTS whose all_free_at the
+    module has (empty otherwise), made once per robot."""
+    table = robot.__dict__.get("_lockable")
+    if table is None:
+        module = robot.module
+        rows = getattr(module, "FREE_JOINTS", ()) if hasattr(module, "all_free_at") else ()
+        table = {row[0]: (robot.joint_names.index(row[0]), row[1]) for row in rows}
+        robot._lockable = table
+    return table
 
 
 def _entry_point(robot, dispatcher, args):
@@ -481,6 +559,11 @@ def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, ac
     """See :meth:`ikgen.runtime.robot.Robot.ik_all`."""
     if free is None and free_samples is None:
         return bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes)._solve(target, q0, accept)
+    if free_samples is None:  # one free joint: the compiled call when the request is a plain one
+        found = bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes)._solve_free(
+            target, q0, accept, free)
+        if found is not None:
+            return found
     return _ik_all_checked(robot, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept, free=free,
                            free_samples=free_samples, distinct_tol=distinct_tol, options=options, **changes)
 

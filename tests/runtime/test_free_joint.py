@@ -224,6 +224,34 @@ def test_free_samples_is_the_union_over_the_sampled_values_and_not_complete():
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("name, joint, kind", CASES)
+def test_the_compiled_free_joint_call_equals_the_checked_path(name, joint, kind):
+    """ik_all(T, free={name: v}) with a pose array and a float value takes one compiled call
+    (all_free_at); the checked path (every input converted in Python, then all_free_into) gives
+    the same answers, metadata and flags bit for bit, with and without q0; a value given as a
+    numpy scalar or a nested target takes the checked path and agrees too."""
+    from ikgen.runtime.all_solutions import _ik_all_checked
+
+    module = _module(name)
+    robot = module.robot
+    k = robot.joint_names.index(joint)
+    rng = np.random.default_rng(12)
+    for t in range(60):
+        q = robot.random_q(rng)
+        v = float(q[k])
+        T = FK[name](q)
+        q0 = robot.random_q(rng) if t % 2 else None
+        fast = robot.ik_all(T, q0=q0, free={joint: v})
+        checked = _ik_all_checked(robot, T, q0=q0, free={joint: v})
+        assert np.array_equal(fast.q, checked.q) and np.array_equal(fast._meta, checked._meta)
+        assert (fast.complete, fast.singular, fast.method) == (checked.complete, checked.singular, checked.method)
+        assert fast.method == f"free_joint:{joint}:closed_form:{kind}" and len(fast) >= 1
+        if t < 5:
+            other = robot.ik_all(T.tolist(), q0=q0, free={joint: np.float64(v)})
+            assert np.array_equal(other.q, fast.q)
+
+
+@pytest.mark.slow
 def test_ik_all_with_a_free_joint_from_several_threads_at_once():
     robot = _module("iiwa14").robot
     rng = np.random.default_rng(4)

@@ -401,9 +401,13 @@ class Robot(Kinematics):
         free_samples=K (with free={name: None}) sweeps it over its range: the union. Of the
         options, tol, weights, frame, seed and max_iter apply. For a control loop,
         :meth:`all_solver` binds the settings once."""
-        if free is None and free_samples is None:  # all_solutions.ik_all's path, one call frame fewer
-            return _all_solutions.bound_solver(self, attempts, distinct_tol, turns, metric, options, changes)._solve(
-                target, q0, accept)
+        if free_samples is None:  # all_solutions.ik_all's fast paths, one call frame fewer
+            solver = _all_solutions.bound_solver(self, attempts, distinct_tol, turns, metric, options, changes)
+            if free is None:
+                return solver._solve(target, q0, accept)
+            found = solver._solve_free(target, q0, accept, free)
+            if found is not None:
+                return found
         return _all_solutions.ik_all(self, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept,
                                      free=free, free_samples=free_samples, distinct_tol=distinct_tol, options=options,
                                      **changes)

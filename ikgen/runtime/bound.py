@@ -201,10 +201,11 @@ class Solver:
         self._solve_at = first.entry
         return status
 
-    def _checked(self, target, q0):
+    def _checked(self, target, q0, params=None):
         """(target array, q0 array, params): the arrays of any accepted target and q0, checked in
-        full (the path of anything the fast checks did not pass)."""
-        target_arr, params = self._with_target(self.params, target)
+        full (the path of anything the fast checks did not pass); params: the packed values to
+        start from (None: this solver's)."""
+        target_arr, params = self._with_target(self.params if params is None else params, target)
         return target_arr, (self._q0 if q0 is None else start_array(self.robot, q0)), params
 
     def _run(self, target_arr, q0_arr, params, q_out, buffers, hist):
@@ -220,14 +221,16 @@ class Solver:
         self._solve(target_arr, q0_arr, params, self.iparams, q_out, ws, self._no_history if hist is None else hist)
         return int(ws[0])
 
-    def solve(self, target, q0=None, q_out=None) -> IKResult:
+    def solve(self, target, q0=None, q_out=None, _params=None) -> IKResult:
         """The IKResult of solving fk(q) = target from q0 (None: robot.default_q0), q written into
-        q_out when given (see the class docstring)."""
+        q_out when given (see the class docstring). _params (the robot's): this solver's packed
+        params with other lock values written in (Robot.ik's path for a lock that changes)."""
+        packed = self.params if _params is None else _params
         if (type(target) is _ndarray and target.dtype is _F64 and target.strides == self._target_strides
                 and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
-            target_arr, q0_arr, params = target, (self._q0 if q0 is None else q0), self.params
+            target_arr, q0_arr, params = target, (self._q0 if q0 is None else q0), packed
         else:
-            target_arr, q0_arr, params = self._checked(target, q0)
+            target_arr, q0_arr, params = self._checked(target, q0, packed)
         if q_out is None:
             q_out = _empty(self._dof)
         else:

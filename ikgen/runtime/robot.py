@@ -14,6 +14,8 @@ the ones of ``ikgen.runtime.lie``).
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ikgen._text import short_repr
@@ -116,6 +118,9 @@ class Robot(Kinematics):
         self._last_options = (DEFAULT_OPTIONS, self._default)
         self._last_keywords = (None, {}, self._default)
         self._last_into = (DEFAULT_OPTIONS, self._default)
+        # (options, locked joint names, other keywords) -> (Solver, offset, joint indices): ik's lock
+        # whose values change call by call (_ik_relocked)
+        self._relock = {}
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
@@ -262,6 +267,9 @@ class Robot(Kinematics):
                         solver = None
                         break
             if solver is None:
+                locked = changes.get("locked")
+                if type(locked) is dict and locked:  # a lock whose values may change call by call
+                    return self._ik_relocked(target, q0, options, changes, locked)
                 solver = self._solver_for(options, changes)
                 if _hashable(changes):
                     self._last_keywords = (options, dict(changes), solver)
@@ -275,6 +283,42 @@ class Robot(Kinematics):
                 solver = self._solver_for(options, changes)
                 self._last_options = (options, solver)
         return solver.solve(target, q0)
+
+    def _ik_relocked(self, target, q0, options, changes, locked) -> IKResult:
+        """ik with locked={name: value, ...} among the keywords: the options of the same keywords
+        and joint names are validated and packed once (the first values seen), and a call with other
+        values writes them into a copy of those params (the only entries a lock value reaches,
+        choice.choice_values' lock values), after the checks the options would make; anything that
+        is not a plain float or int within the joint's limits takes the full path, which says why."""
+        others = {name: value for name, value in changes.items() if name != "locked"}
+        try:
+            key = (options, tuple(locked), *keyword_items(others))
+            entry = self._relock.get(key)
+        except TypeError:  # a value that cannot be a key: the full path
+            return self._solver_for(options, changes).solve(target, q0)
+        if entry is None:
+            solver = self._solver_for(options, changes)  # validates this lock (and the names)
+            xo = 4 + self.task_dim + 2 * self.dof  # the lock values in params (choice.choice_values)
+            index = tuple(self.joint_names.index(name) for name in locked)
+            if len(self._relock) >= _MEMO_SIZE:
+                self._relock.clear()
+            self._relock[key] = (solver, xo, index)
+            return solver.solve(target, q0)
+        solver, xo, index = entry
+        params = None
+        lower, upper, continuous = self.lower, self.upper, self.continuous
+        for i, value in zip(index, locked.values()):
+            kind = type(value)
+            if kind is int:
+                value = float(value)
+            elif kind is not float:
+                return self._solver_for(options, changes).solve(target, q0)
+            if not (continuous[i] or lower[i] <= value <= upper[i]) or value != value or abs(value) == math.inf:
+                return self._solver_for(options, changes).solve(target, q0)  # refused there, naming it
+            if params is None:
+                params = solver.params.copy()
+            params[xo + i] = value
+        return solver.solve(target, q0, None, params)
 
     def ik_into(self, target, q0, q_out, options: IKOptions | None = None) -> int:
         """Solve fk(q) = target from q0 (None: default_q0) and write q into ``q_out`` (a writeable

@@ -51,6 +51,29 @@ def test_locked_joint_is_exact_and_the_rest_solved(planar2r):
         assert np.abs(_fk2(res.q) - planar2r.fk(q)).max() < 1e-9
 
 
+def test_a_lock_whose_value_changes_each_call_answers_as_its_own_options(planar2r):
+    """ik(..., locked={name: v}) with a new v on every call packs the options once per set of joint
+    names and writes v into a copy of the params: the answers are those of IKOptions(locked=...)
+    bit for bit, and a bad value is still refused naming it."""
+    rng = np.random.default_rng(8)
+    before = len(planar2r._relock)
+    for k in range(30):
+        q = planar2r.random_q(rng)
+        lock = float(q[1]) if k % 3 else int(round(q[1]))  # an int is a value too
+        target, q0 = planar2r.fk(q), planar2r.random_q(rng)
+        fast = planar2r.ik(target, q0, tol=1e-10, locked={"theta2": lock})
+        own = planar2r.ik(target, q0, options=IKOptions(tol=1e-10, locked={"theta2": lock}))
+        assert np.array_equal(fast.q, own.q) and fast.status == own.status and fast._info == own._info
+        assert fast.q[1] == float(lock)
+    assert len(planar2r._relock) == before + 1  # one packing for every value
+    for bad, message in ((math.nan, "expected a finite number"), (True, "expected a finite number"),
+                         ([0.3], "expected a finite number")):
+        with pytest.raises(SolverInputError, match=f"^locked: theta2: {message}"):
+            planar2r.ik([1.0, 1.0], [0.1, 0.2], tol=1e-10, locked={"theta2": bad})
+    with pytest.raises(SolverInputError, match="^locked: 'elbow' is not a joint"):
+        planar2r.ik([1.0, 1.0], [0.1, 0.2], tol=1e-10, locked={"elbow": 0.3})
+
+
 def test_max_step_bounds_the_largest_joint_move(planar2r):
     rng = np.random.default_rng(4)
     bound = 0.4

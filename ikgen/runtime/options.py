@@ -364,13 +364,15 @@ def keyword_items(changes: dict) -> tuple:
 
 
 def _content(value):
-    """value itself, or for an array, a list or a dict a hashable copy of its contents now."""
+    """value itself, or for an array, a list, a tuple or a dict a hashable copy of its contents now,
+    with each element's type (so (True, 1) is not the key of (1.0, 1.0): one is refused, the other
+    not)."""
     if isinstance(value, np.ndarray):  # (an object array's bytes are references: no key)
         return value if value.dtype.hasobject else (value.dtype.str, value.shape, value.tobytes())
-    if isinstance(value, list):
-        return tuple(_content(v) for v in value)
+    if isinstance(value, (list, tuple)):
+        return tuple((type(v), _content(v)) for v in value)
     if isinstance(value, dict):
-        return tuple((k, type(v), _content(v)) for k, v in value.items())
+        return tuple((type(k), k, type(v), _content(v)) for k, v in value.items())
     return value
 
 

@@ -144,6 +144,11 @@ def test_an_array_keyword_is_packed_once_per_contents(planar2r):
     assert planar2r.packed_options(weights=weights)[0][4:].tolist() == [1.0, 0.25]
     # the same values as another dtype are another request (validated on their own)
     assert planar2r.packed_options(weights=np.array([1, 1]))[0][4:].tolist() == [1.0, 1.0]
+    # equal values of another type are too: bools stay refused after equal floats were packed
+    for form in (tuple, list):
+        planar2r.packed_options(weights=form([1.0, 1.0]))
+        with pytest.raises(SolverInputError, match="^weights: expected real numbers"):
+            planar2r.packed_options(weights=form([True, 1]))
 
 
 def test_keywords_override_the_options_object(ur5):

@@ -2,7 +2,10 @@
 
 The Python side checks the request, packs it, takes a set of buffers from the robot's pool,
 calls the generated module's ``all_into`` once (per value of a free joint) and builds one
-:class:`~ikgen.runtime.results.AllSolutions` from the arrays it wrote. An ``accept`` filter
+:class:`~ikgen.runtime.results.AllSolutions` from the arrays it wrote. A plain request (a pose
+array, q0 None or an array, one free joint's float value) skips the packing: ``AllSolver`` keeps
+the settings packed and calls ``all_at`` (``all_free_at`` for the free joint) with the arrays by
+address. An ``accept`` filter
 then runs in Python on each answer. A robot on a compiled twin (no numba) runs the same method
 with its ``solve_into`` start by start (``sampled_in_python``).
 

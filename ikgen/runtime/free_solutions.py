@@ -4,8 +4,9 @@ A 7-joint arm whose module lists the joint in FREE_JOINTS (``analysis/free_joint
 ``ik_all(target, free={name: v})`` in one compiled call, the module's ``all_free_into``: the chain
 with the joint locked at v solved by its family's closed form (``runtime/free_joint.py``), each
 answer polished and confirmed by the loop within the locked limits, de-duplicated and sorted, as
-``all_into`` does for a 6-joint arm. Each call takes its own free-joint buffer from a per-robot
-pool, so calls from several threads never share one.
+``all_into`` does for a 6-joint arm (a plain request goes to ``all_free_at`` instead, the same
+call with the settings by address: ``all_solutions.AllSolver._solve_free``). Each call takes its
+own free-joint buffer from a per-robot pool, so calls from several threads never share one.
 
 No numba here: the compiled call is the module's.
 """

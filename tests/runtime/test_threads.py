@@ -1,6 +1,7 @@
 """One Robot called from many threads at once: every caller gets exactly the answer of the same
-call made alone (q bits, status, iterations, restarts, errors), for ik, ik_path, ik_all, the
-Solver / ik_into forms, fk and jacobian, with reachable and unreachable targets mixed."""
+call made alone (q bits, status, iterations, restarts, errors), for ik (also with a lock whose
+value changes each call), ik_path, ik_all, the Solver / ik_into forms, fk and jacobian, with
+reachable and unreachable targets mixed."""
 from __future__ import annotations
 
 import sys
@@ -42,7 +43,7 @@ def _calls(robot, rng, count):
     for k in range(count):
         q0 = robot.random_q(rng)
         target = robot.fk(robot.random_q(rng)) if k % 2 else _unreachable(robot, rng)
-        kind = k % 7
+        kind = k % 8
         if kind == 0:
             calls.append(("ik", lambda t=target, q=q0: _key(robot.ik(t, q, options=QUICK))))
         elif kind == 1:
@@ -60,6 +61,10 @@ def _calls(robot, rng, count):
             calls.append(("ik_into", into))
         elif kind == 5:
             calls.append(("solver", lambda t=target, q=q0: _key(solver(t, q))))
+        elif kind == 6:  # a lock whose value changes call by call (the packed options shared, values copied in)
+            name, value = robot.joint_names[-1], float(q0[-1])
+            calls.append(("ik locked", lambda t=target, q=q0, lock={name: value}: _key(
+                robot.ik(t, q, max_iter=300, max_restarts=5, locked=lock))))
         else:
             calls.append(("fk, jacobian", lambda q=q0: (robot.fk(q).tobytes(), robot.jacobian(q).tobytes())))
     return calls

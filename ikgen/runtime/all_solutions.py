@@ -23,7 +23,7 @@ from ikgen.runtime import layout
 from ikgen.runtime.angles import wrap_angles
 from ikgen.runtime.bound import compiled_entry, describe_array, divides_by_zero, refusing_division_by_zero
 from ikgen.runtime.branches import BRANCH_FUNCTIONS
-from ikgen.runtime.free_solutions import call_free, free_family
+from ikgen.runtime.free_solutions import call_free, free_family, give_buffer, lockable, take_buffer
 from ikgen.runtime.inputs import start_array
 from ikgen.runtime.options import IKOptions, check_attempts, check_distinct_tol, keyword_items, merged, seed_rng
 from ikgen.runtime.results import AllSolutions
@@ -289,7 +289,8 @@ class AllSolver:
     """
 
     __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_complete", "_cont_at", "_entry", "_fast",
-                 "_geometry", "_ip_at", "_keywords", "_label", "_method", "_no_dest", "_pool", "_q0", "_q_width",
+                 "_free_fast", "_geometry", "_ip_at", "_keywords", "_label", "_method", "_no_dest", "_pool", "_q0",
+                 "_q_width",
                  "_target_strides", "robot")
 
     def __init__(self, robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
@@ -331,6 +332,7 @@ class AllSolver:
         self._q0 = robot.default_q0
         self._q_width = (robot.dof,)
         self._no_dest = np.empty((0, robot.dof))  # all_at's dest when nothing is copied
+        self._free_fast = self._fast and hasattr(module, "all_free_at")
         form = module.CLOSED_FORM
         self._method = f"closed_form:{form}"
         # an exact family lists every branch; a search family's roots may miss one
@@ -346,14 +348,23 @@ class AllSolver:
         entry point for these types, for this solver and the robot's later ones."""
         dispatcher = self.robot.module.all_at
         count = dispatcher(*args)
-        self._entry = _entry_point(self.robot, dispatcher, args)
+        self._entry = _entry_point(self.robot, dispatcher, args, "_all_at_entry")
         return count
 
-    def _run(self, target, q0, dest=None):
-        """(buffers, count) of one all_at call, or None when the request needs ik_all's checked
-        path (a target of another size, not a proper pose, q0 not finite or outside the limits).
-        The caller reads the buffers, then gives them back to the pool. dest: a C-contiguous
-        float64 (k, n) array the first k answers are copied into as well (None: no copy)."""
+    def _first_free_entry(self, *args):
+        """The robot's first fast free-joint call: numba's dispatcher (all_free_at), then its
+        compiled entry point."""
+        dispatcher = self.robot.module.all_free_at
+        count = dispatcher(*args)
+        _entry_point(self.robot, dispatcher, args, "_all_free_at_entry")
+        return count
+
+    def _run(self, target, q0, dest=None, free=None):
+        """(buffers, count) of one all_at call (all_free_at with the free-joint buffer ``free``), or
+        None when the request needs ik_all's checked path (a target of another size, not a proper
+        pose, q0 not finite or outside the limits). The caller reads the buffers, then gives them
+        back to the pool. dest: a C-contiguous float64 (k, n) array the first k answers are copied
+        into as well (None: no copy)."""
         if dest is None:
             dest = self._no_dest
         pool = self._pool
@@ -366,10 +377,15 @@ class AllSolver:
         else:
             at = self._at_q0
         try:
-            count = self._entry(target, q0, dest, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
-            while count > b.rows:  # more answers than rows (turns=True): again with room for them
-                b = _Buffers(self.robot, b.base_rows, count)
-                count = self._entry(target, q0, dest, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+            while True:
+                if free is None:
+                    count = self._entry(target, q0, dest, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+                else:
+                    entry = self.robot.__dict__.get("_all_free_at_entry") or self._first_free_entry
+                    count = entry(target, q0, dest, free, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+                if count <= b.rows:
+                    break
+                b = _Buffers(self.robot, b.base_rows, count)  # more answers than rows (turns=True): room for them
         except ValueError:  # an array of the wrong size (a (k, 4) target): the checked path says which
             pool.append(b)
             return None
@@ -386,14 +402,7 @@ class AllSolver:
                 and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
             out = self._run(target, q0)
             if out is not None:
-                b, count = out
-                q, meta = b.q_out[:count].copy(), b.meta[:count].copy()
-                complete, singular, candidates, _, _, closed = b.flags.tolist()
-                pool = self._pool
-                if len(pool) < _POOL_SIZE:
-                    pool.append(b)
-                if accept is not None:
-                    q, meta = _filtered(self.robot, q, meta, accept)
+                q, meta, (complete, singular, candidates, _, _, closed) = self._answers(*out, accept)
                 if closed == 1.0:
                     label = self._label
                     return AllSolutions(q, meta, complete == 1.0 and self._complete, singular == 1.0, self._method,
@@ -408,65 +417,40 @@ class AllSolver:
         value within its limits. None for anything else (ik_all's checked path, which says what is
         wrong), or when the compiled call finds q0 not within the limits."""
         robot = self.robot
-        if not (self._fast and type(free) is dict and len(free) == 1 and type(target) is _ndarray
+        if not (self._free_fast and type(free) is dict and len(free) == 1 and type(target) is _ndarray
                 and target.dtype is _F64 and target.strides == self._target_strides
                 and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
             return None
         (name, value), = free.items()
-        lockable = _lockable(robot)
-        joint = lockable.get(name) if type(name) is str else None
+        joint = lockable(robot).get(name) if type(name) is str else None
         if joint is None or type(value) not in (float, int):
             return None
         k, family = joint
         v = float(value)
         if not robot.lower[k] <= v <= robot.upper[k]:  # (NaN fails too)
             return None
-        free_pool = robot.__dict__.setdefault("_free_buffers", [])
+        buf = take_buffer(robot, k, v)
         try:
-            buf = free_pool.pop()
-        except IndexError:
-            buf = np.empty(layout.FREE_BUFFER)
-        buf[0], buf[1], buf[2] = k, v, 0.0
-        pool = self._pool
-        try:
-            b = pool.pop()
-        except IndexError:
-            b = _Buffers(robot, self._base_rows, self._base_rows)
-        at, start = (self._at_none, self._q0) if q0 is None else (self._at_q0, q0)
-        try:
-            entry = robot.__dict__.get("_all_free_at_entry") or self._first_free_entry
-            count = entry(target, start, self._no_dest, buf, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
-            while count > b.rows:  # more answers than rows (turns=True): again with room for them
-                b = _Buffers(robot, b.base_rows, count)
-                count = entry(target, start, self._no_dest, buf, at, self._ip_at, self._cont_at, b.at, b.base_rows,
-                              b.rows)
+            out = self._run(target, q0, free=buf)
             holds = buf[2] == 1.0
-            if count < 0:
-                return None
-            q, meta = b.q_out[:count].copy(), b.meta[:count].copy()
-            complete, singular, _, _, _, closed = b.flags.tolist()
-        except ValueError:  # an array of the wrong size: the checked path says which
-            return None
-        except ZeroDivisionError:
-            raise divides_by_zero() from None
         finally:
-            if len(pool) < _POOL_SIZE:
-                pool.append(b)
-            if len(free_pool) < _POOL_SIZE:
-                free_pool.append(buf)
-        if accept is not None:
-            q, meta = _filtered(robot, q, meta, accept)
+            give_buffer(robot, buf)
+        if out is None:
+            return None
+        q, meta, (complete, singular, _, _, _, closed) = self._answers(*out, accept)
         method = f"free_joint:{name}" + (f":closed_form:{family}" if closed == 1.0 else "")
         return AllSolutions(q, meta, complete=bool(holds and complete == 1.0), singular=singular == 1.0,
                             method=method)
 
-    def _first_free_entry(self, *args):
-        """The robot's first fast free-joint call: numba's dispatcher, then its compiled entry point."""
-        dispatcher = self.robot.module.all_free_at
-        count = dispatcher(*args)
-        entry = compiled_entry(dispatcher, args)
-        self.robot._all_free_at_entry = dispatcher if entry is None else entry
-        return count
+    def _answers(self, b, count, accept):
+        """(q (k, n), meta (k, 8), the six flags) read from one call's buffers, which go back to
+        the pool; the accept filter applied."""
+        q, meta = b.q_out[:count].copy(), b.meta[:count].copy()
+        flags = b.flags.tolist()
+        _give(self.robot, b)
+        if accept is not None:
+            q, meta = _filtered(self.robot, q, meta, accept)
+        return q, meta, flags
 
     def solve(self, target, q0=None) -> AllSolutions:
         """robot.ik_all(target, q0=q0) with the bound settings (see the class docstring)."""
@@ -486,9 +470,7 @@ class AllSolver:
             out = self._run(target, q0, q_out)  # the answers are copied into q_out in the compiled call
             if out is not None:
                 b, count = out
-                pool = self._pool
-                if len(pool) < _POOL_SIZE:
-                    pool.append(b)
+                _give(self.robot, b)
                 return count
         q = self.solve(target, q0).q
         count = q.shape[0]
@@ -497,25 +479,14 @@ class AllSolver:
         return count
 
 
-def _lockable(robot) -> dict:
-    """{joint name: (index, family)} of the joints of the robot's FREE_JOINTS whose all_free_at the
-    module has (empty otherwise), made once per robot."""
-    table = robot.__dict__.get("_lockable")
-    if table is None:
-        module = robot.module
-        rows = getattr(module, "FREE_JOINTS", ()) if hasattr(module, "all_free_at") else ()
-        table = {row[0]: (robot.joint_names.index(row[0]), row[1]) for row in rows}
-        robot._lockable = table
-    return table
-
-
-def _entry_point(robot, dispatcher, args):
-    """The compiled entry point of all_at for these argument types (after a call with them),
-    remembered on the robot; the dispatcher itself when numba has none (NUMBA_DISABLE_JIT)."""
+def _entry_point(robot, dispatcher, args, attr):
+    """The compiled entry point of ``dispatcher`` (all_at, all_free_at) for these argument types
+    (after a call with them), remembered on the robot as ``attr``; the dispatcher itself when numba
+    has none (NUMBA_DISABLE_JIT)."""
     entry = compiled_entry(dispatcher, args)
     if entry is None:
         return dispatcher
-    robot._all_at_entry = entry
+    setattr(robot, attr, entry)
     return entry
 
 
@@ -523,14 +494,7 @@ def _checked(robot, target, q0, accept, keywords):
     """ik_all's checked path with a solver's keywords."""
     kw = dict(keywords)
     attempts = kw.pop("attempts")
-    return _ik_all_checked(robot, target, attempts, q0=q0, accept=accept, **kw)
-
-
-def all_solver(robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6, options=None,
-               **changes) -> AllSolver:
-    """See :meth:`ikgen.runtime.robot.Robot.all_solver`."""
-    return AllSolver(robot, attempts, metric=metric, turns=turns, accept=accept, distinct_tol=distinct_tol,
-                     options=options, **changes)
+    return checked_ik_all(robot, target, attempts, q0=q0, accept=accept, **kw)
 
 
 def bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes):
@@ -557,23 +521,9 @@ def bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes)
     return solver
 
 
-def ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, accept=None, free=None,
-           free_samples=None, distinct_tol=1e-6, options=None, **changes) -> AllSolutions:
-    """See :meth:`ikgen.runtime.robot.Robot.ik_all`."""
-    if free is None and free_samples is None:
-        return bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes)._solve(target, q0, accept)
-    if free_samples is None:  # one free joint: the compiled call when the request is a plain one
-        found = bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes)._solve_free(
-            target, q0, accept, free)
-        if found is not None:
-            return found
-    return _ik_all_checked(robot, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept, free=free,
-                           free_samples=free_samples, distinct_tol=distinct_tol, options=options, **changes)
-
-
 @refusing_division_by_zero
-def _ik_all_checked(robot, target, attempts=64, *, q0=None, metric="max", turns=False, accept=None, free=None,
-                    free_samples=None, distinct_tol=1e-6, options=None, **changes) -> AllSolutions:
+def checked_ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=False, accept=None, free=None,
+                   free_samples=None, distinct_tol=1e-6, options=None, **changes) -> AllSolutions:
     """ik_all with every input converted and checked in Python (any target form, a free joint)."""
     if not hasattr(robot.module, "all_into") or getattr(robot.module, "_UNCHECKED", None) is not None:
         return sampled_in_python(robot, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept,

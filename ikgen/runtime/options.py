@@ -20,6 +20,7 @@ from ikgen._text import clip, short_repr
 from ikgen.errors import SolverInputError, did_you_mean
 from ikgen.runtime import codes
 from ikgen.runtime.choice import choice_flags, choice_values
+from ikgen.runtime.free_solutions import lockable
 from ikgen.runtime.inputs import as_float_array
 
 METHODS = {"newton": codes.NEWTON, "dls": codes.DLS}
@@ -143,8 +144,7 @@ def free_joint_locked(robot, locked) -> bool:
     (the module's FREE_JOINTS)?"""
     if robot is None or len(locked) != 1:
         return False
-    names = {row[0] for row in getattr(robot.module, "FREE_JOINTS", ())}
-    return locked[0][0] in names
+    return locked[0][0] in lockable(robot)
 
 
 def _numpy_all_finite(values) -> bool:

@@ -163,11 +163,14 @@ class Robot(Kinematics):
                         no_history=self._no_history)
         return self._remember(options, solver)
 
-    def _remember(self, key, value):
-        if len(self._solvers) >= _MEMO_SIZE:
-            self._solvers.clear()
+    def _remember(self, key, value, memo=None):
+        """memo[key] = value (memo: the options memo by default), the memo emptied once it holds
+        _MEMO_SIZE entries; value."""
+        memo = self._solvers if memo is None else memo
+        if len(memo) >= _MEMO_SIZE:
+            memo.clear()
         try:
-            self._solvers[key] = value
+            memo[key] = value
         except TypeError:  # a keyword value that cannot be hashed (e.g. weights as a list)
             pass
         return value
@@ -300,9 +303,7 @@ class Robot(Kinematics):
             solver = self._solver_for(options, changes)  # validates this lock (and the names)
             xo = 4 + self.task_dim + 2 * self.dof  # the lock values in params (choice.choice_values)
             index = tuple(self.joint_names.index(name) for name in locked)
-            if len(self._relock) >= _MEMO_SIZE:
-                self._relock.clear()
-            self._relock[key] = (solver, xo, index)
+            self._remember(key, (solver, xo, index), self._relock)
             return solver.solve(target, q0)
         solver, xo, index = entry
         params = None
@@ -445,16 +446,16 @@ class Robot(Kinematics):
         free_samples=K (with free={name: None}) sweeps it over its range: the union. Of the
         options, tol, weights, frame, seed and max_iter apply. For a control loop,
         :meth:`all_solver` binds the settings once."""
-        if free_samples is None:  # all_solutions.ik_all's fast paths, one call frame fewer
+        if free_samples is None:  # the bound settings' compiled call (all_at; all_free_at for one free joint)
             solver = _all_solutions.bound_solver(self, attempts, distinct_tol, turns, metric, options, changes)
             if free is None:
                 return solver._solve(target, q0, accept)
             found = solver._solve_free(target, q0, accept, free)
             if found is not None:
                 return found
-        return _all_solutions.ik_all(self, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept,
-                                     free=free, free_samples=free_samples, distinct_tol=distinct_tol, options=options,
-                                     **changes)
+        return _all_solutions.checked_ik_all(self, target, attempts, q0=q0, metric=metric, turns=turns, accept=accept,
+                                             free=free, free_samples=free_samples, distinct_tol=distinct_tol,
+                                             options=options, **changes)
 
     def all_solver(self, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
                    options: IKOptions | None = None, **changes):

@@ -230,7 +230,7 @@ def test_the_compiled_free_joint_call_equals_the_checked_path(name, joint, kind)
     (all_free_at); the checked path (every input converted in Python, then all_free_into) gives
     the same answers, metadata and flags bit for bit, with and without q0; a value given as a
     numpy scalar or a nested target takes the checked path and agrees too."""
-    from ikgen.runtime.all_solutions import _ik_all_checked
+    from ikgen.runtime.all_solutions import checked_ik_all
 
     module = _module(name)
     robot = module.robot
@@ -242,7 +242,7 @@ def test_the_compiled_free_joint_call_equals_the_checked_path(name, joint, kind)
         T = FK[name](q)
         q0 = robot.random_q(rng) if t % 2 else None
         fast = robot.ik_all(T, q0=q0, free={joint: v})
-        checked = _ik_all_checked(robot, T, q0=q0, free={joint: v})
+        checked = checked_ik_all(robot, T, q0=q0, free={joint: v})
         assert np.array_equal(fast.q, checked.q) and np.array_equal(fast._meta, checked._meta)
         assert (fast.complete, fast.singular, fast.method) == (checked.complete, checked.singular, checked.method)
         assert fast.method == f"free_joint:{joint}:closed_form:{kind}" and len(fast) >= 1

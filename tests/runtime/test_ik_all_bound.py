@@ -30,7 +30,7 @@ def puma_fk(q) -> np.ndarray:
 
 def _checked(robot, target, **kw):
     """ik_all by its checked Python path (the arrays packed in Python, all_into)."""
-    return all_solutions._ik_all_checked(robot, target, **kw)
+    return all_solutions.checked_ik_all(robot, target, **kw)
 
 
 def _same(a, b):

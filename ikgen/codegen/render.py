@@ -293,10 +293,7 @@ def all_at(target, q0, dest, settings_at, iparams_at, continuous_at, buffers_at,
                      _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
                      metric_w, ws, _floats_at(buffers_at, (0, $dof + 1)), raw_q, raw_exact, base, base_meta, q_out,
                      meta, summary)
-    if dest.shape[1] == $dof:
-        for k in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
-            for i in range($dof):
-                dest[k, i] = q_out[k, i]
+    _all_solutions.copy_rows(dest, q_out, count)
     return count
 
 
@@ -374,10 +371,7 @@ def all_free_at(target, q0, dest, free, settings_at, iparams_at, continuous_at, 
                           _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
                           metric_w, ws, _floats_at(buffers_at, (0, $dof + 1)), raw_q, raw_exact, base, base_meta,
                           q_out, meta, summary, free)
-    if dest.shape[1] == $dof:
-        for a in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
-            for i in range($dof):
-                dest[a, i] = q_out[a, i]
+    _all_solutions.copy_rows(dest, q_out, count)
     return count
 """)
 

@@ -136,15 +136,10 @@ def _singular(J, m, n, work, lower, upper):
     if free != m:
         return False
     big = 0.0
-    if free == n:  # no joint locked: every column
-        for r in range(m):
-            for c in range(n):
+    for r in range(m):
+        for c in range(n):
+            if lower[c] != upper[c]:
                 big = max(big, abs(J[r, c]))
-    else:
-        for r in range(m):
-            for c in range(n):
-                if lower[c] != upper[c]:
-                    big = max(big, abs(J[r, c]))
     if big == 0.0:
         return True
     if free == n and _clearly_regular(J, n, big, work):
@@ -492,6 +487,16 @@ def buffers_at(address, ws_size, n, base_rows, rows):
     meta = floats_at(o, (rows, 8))
     o += 64 * rows
     return ws, raw_q, raw_exact, base, base_meta, q_out, meta, floats_at(o, 8 + 2 * n + max(n * n, 3 * n, 8))
+
+
+@numba.njit(inline="always")
+def copy_rows(dest, q_out, count):
+    """The first answers (up to count, as many as dest holds) into dest (k, n): all_at's copy into
+    the caller's array; a dest of another width (the empty (0, n) default) gets nothing."""
+    if dest.shape[1] == q_out.shape[1]:
+        for k in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
+            for i in range(q_out.shape[1]):
+                dest[k, i] = q_out[k, i]
 
 
 @numba.njit(inline="always")

@@ -22,6 +22,8 @@ import math
 import numba
 
 from ikgen.runtime.closed_form_pick import (
+    angle_pi,
+    atan2_unit,
     inverse_pose_columns,
     pick_nearest,
     pose_columns,
@@ -56,9 +58,11 @@ def no_all(g, target, q_out, exact_out):
 
 
 @numba.njit(inline="always")
-def _three_parallel(g, t0, t1, t2, p, store, out):
+def _three_parallel(g, t0, t1, t2, p, store, out, angles):
     """Every answer of the family for the target pose (columns t0, t1, t2 of its rotation, its
-    position p), each passed to store (closed_form_pick); returns their count."""
+    position p), each passed to store (closed_form_pick); returns their count. angles: store takes
+    the answers' angles too (store_angles), each computed once where answers share it (q1 by four,
+    q5, q6 by two; q4 = theta - q2 - q3 with no atan2 of its own): 30 atan2 for 8 answers, not 48."""
     h1, h, h5, h6, x = vec(g, 0), vec(g, 3), vec(g, 6), vec(g, 9), vec(g, 12)
     o1, o2, u = vec(g, 15), vec(g, 18), vec(g, 24)  # c itself (g[21:24]) enters through u and c4
     a, b, c4 = vec(g, 36), vec(g, 39), vec(g, 42)
@@ -74,6 +78,7 @@ def _three_parallel(g, t0, t1, t2, p, store, out):
     ca, sa, cb, sb, count1, exact1 = sp4(h, neg(h1), w_o1, d1)
     for i1 in range(count1):
         c1, s1 = (ca, sa) if i1 == 0 else (cb, sb)
+        a1 = atan2_unit(s1, c1) if angles else 0.0
         R1h = rot(h1, c1, s1, h)
         R1tRh6 = rot(h1, c1, -s1, Rh6)
         # h . rot(h5, q5) h6 = h . R1^T R h6, in the form that stays exact as q5 -> 0 (axis 6 along h)
@@ -92,6 +97,7 @@ def _three_parallel(g, t0, t1, t2, p, store, out):
                 ct, st = sp1(h, v5, R1tRh6)
             else:
                 ct, st = sp1(h, x, rot(h1, c1, -s1, mat(r0, r1, r2, rot(h6, c6, -s6, rot(h5, c5, -s5, x)))))
+            a5, a6, theta = (atan2_unit(s5, c5), atan2_unit(s6, c6), atan2_unit(st, ct)) if angles else (0.0, 0.0, 0.0)
             dvec = sub(sub(w1, o2), rot(h, ct, st, c4))
             ce, se, cf, sf, count3, exact3 = sp3(h, b, neg(a), math.sqrt(dot(dvec, dvec)))
             flag = 1.0 if exact1 and exact5 and exact3 else (
@@ -102,8 +108,9 @@ def _three_parallel(g, t0, t1, t2, p, store, out):
                 # joint 4 turns by theta - phi2 - phi3; joints 2-4 turn by s_i times their angle
                 c23, s23 = c2 * c3 - s2 * s3, s2 * c3 + c2 * s3
                 c4_, s4_ = ct * c23 + st * s23, st * c23 - ct * s23
-                store(out, count, flag, (c1, c2, c3, c4_, c5, c6),
-                      (s1, sg2 * s2, sg3 * s3, sg4 * s4_, s5, s6), 0)
+                a2, a3 = (atan2_unit(s2, c2), atan2_unit(s3, c3)) if angles else (0.0, 0.0)
+                store(out, count, flag, (c1, c2, c3, c4_, c5, c6), (s1, sg2 * s2, sg3 * s3, sg4 * s4_, s5, s6), 0,
+                      (a1, sg2 * a2, sg3 * a3, sg4 * angle_pi(theta - a2 - a3), a5, a6))
                 count += 1
     return count
 
@@ -116,7 +123,7 @@ def three_parallel_seed(g, target, q0, locked, lower, upper, continuous, q, work
     False when none lies within the limits (q is then scratch). target: (4, 4) T_base_tool;
     q0, q: (6,); work: float64[layout.CLOSED_FORM_WORK] scratch."""
     t0, t1, t2, p = pose_columns(target)
-    count = _three_parallel(g, t0, t1, t2, p, store_rows, (work,))
+    count = _three_parallel(g, t0, t1, t2, p, store_rows, (work,), False)
     return pick_nearest(work, count, q0, lower, upper, continuous, 0, q)
 
 
@@ -127,7 +134,7 @@ def three_parallel_all(g, target, q_out, exact_out):
     q_out: float64[layout.CLOSED_FORM_MAX_ANSWERS, 6], exact_out: float64[MAX]. Returns the count
     (up to 8)."""
     t0, t1, t2, p = pose_columns(target)
-    return _three_parallel(g, t0, t1, t2, p, store_angles, (q_out, exact_out))
+    return _three_parallel(g, t0, t1, t2, p, store_angles, (q_out, exact_out), True)
 
 
 @numba.njit(cache=True)
@@ -135,7 +142,7 @@ def three_parallel_mirrored_seed(g, target, q0, locked, lower, upper, continuous
     """three_parallel_seed for a chain of the family read from the tool to the base (g packed
     for ``three_parallel_mirrored``: axes 5-3 parallel, axes 2 and 1 meeting)."""
     t0, t1, t2, p = inverse_pose_columns(target)
-    count = _three_parallel(g, t0, t1, t2, p, store_rows, (work,))
+    count = _three_parallel(g, t0, t1, t2, p, store_rows, (work,), False)
     reverse_rows(work, count)
     return pick_nearest(work, count, q0, lower, upper, continuous, 0, q)
 
@@ -144,6 +151,6 @@ def three_parallel_mirrored_seed(g, target, q0, locked, lower, upper, continuous
 def three_parallel_mirrored_all(g, target, q_out, exact_out):
     """three_parallel_all for the mirrored chain (see three_parallel_mirrored_seed)."""
     t0, t1, t2, p = inverse_pose_columns(target)
-    count = _three_parallel(g, t0, t1, t2, p, store_angles, (q_out, exact_out))
+    count = _three_parallel(g, t0, t1, t2, p, store_angles, (q_out, exact_out), True)
     reverse_angles(q_out, count)
     return count

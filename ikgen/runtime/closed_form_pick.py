@@ -2,14 +2,16 @@
 start, or as angles for the complete set), mirror them (a family solved on the reversed chain) and
 pick the one nearest q0 within the limits.
 
-A family's enumerator calls ``store(out, k, exact, cs, ss, prismatic)`` once per answer k, with
+A family's enumerator calls ``store(out, k, exact, cs, ss, prismatic, qs)`` once per answer k, with
 ``exact`` 1.0 (an exact answer), 0.0 (least squares, worth a polish: the loop may still reach
 the target from it) or -1.0 (least squares of a branch out of reach: no polish makes it an
 answer; for a start, the two kinds of least squares are alike; a bool is 1.0 or 0.0), cs, ss the 6 joints'
 cosines and sines (a prismatic joint, bit i of ``prismatic``: its value in
-cs[i], ss[i] unused). ``store_rows`` writes work rows for ``pick_nearest``: row k is
+cs[i], ss[i] unused), qs the joints' angles (prismatic: the value) when the enumerator was
+asked for them (``store_angles`` reads those: an angle shared by several answers is computed once;
+zeros otherwise). ``store_rows`` writes work rows for ``pick_nearest``: row k is
 work[14 k : 14 k + 14] = cos (6), sin (6), exact flag, distance to q0 (filled by pick_nearest).
-``store_angles`` writes the complete set's arrays: q_out[k] the angles in (-pi, pi] (prismatic
+``store_angles`` writes the complete set's arrays: q_out[k] the angles in [-pi, pi] (prismatic
 values as they are), exact_out[k] that flag. Answers past layout.CLOSED_FORM_MAX_ANSWERS are
 dropped (no family has more).
 """
@@ -50,7 +52,7 @@ def inverse_pose_columns(target):
 
 
 @numba.njit(cache=True)
-def store_rows(out, k, exact, cs, ss, prismatic):
+def store_rows(out, k, exact, cs, ss, prismatic, qs):
     """Answer k as a (cos, sin) row of out[0] (the work buffer); see the module docstring."""
     if k >= CLOSED_FORM_MAX_ANSWERS:
         return
@@ -98,14 +100,25 @@ def atan2_unit(y, x):
 
 
 @numba.njit(cache=True)
-def store_angles(out, k, exact, cs, ss, prismatic):
-    """Answer k into out = (q_out (MAX, 6), exact_out (MAX,)): angles by atan2, in (-pi, pi]."""
+def store_angles(out, k, exact, cs, ss, prismatic, qs):
+    """Answer k into out = (q_out (MAX, 6), exact_out (MAX,)): its angles qs (the enumerator's
+    atan2_unit of each (cos, sin), in [-pi, pi])."""
     if k >= CLOSED_FORM_MAX_ANSWERS:
         return
     q_out, exact_out = out
     for i in range(6):
-        q_out[k, i] = cs[i] if (prismatic >> i) & 1 else atan2_unit(ss[i], cs[i])
+        q_out[k, i] = qs[i]
     exact_out[k] = float(exact)
+
+
+@numba.njit(inline="always")
+def angle_pi(x):
+    """x in (-3 pi, 3 pi] moved by a turn into (-pi, pi] (a difference of three angles)."""
+    if x > math.pi:
+        return x - TWO_PI
+    if x <= -math.pi:
+        return x + TWO_PI
+    return x
 
 
 @numba.njit(cache=True)
@@ -205,7 +218,7 @@ def pick_nearest(work, count, q0, lower, upper, continuous, prismatic, q):
                 v = work[o + i]
                 q[i] = v if (continuous[i] or lower[i] <= v <= upper[i]) else math.nan
             else:
-                q[i] = nearest_turn(math.atan2(work[o + 6 + i], work[o + i]), q0[i], lower[i], upper[i],
+                q[i] = nearest_turn(atan2_unit(work[o + 6 + i], work[o + i]), q0[i], lower[i], upper[i],
                                     continuous[i])
             inside = inside and q[i] == q[i]
         if inside:

@@ -33,6 +33,7 @@ import numba
 import numpy as np
 
 from ikgen.runtime.closed_form_pick import (
+    atan2_unit,
     inverse_pose_columns,
     pick_nearest,
     pose_columns,
@@ -49,11 +50,12 @@ _PRISMATIC3 = 1 << 2  # joint 3 prismatic (closed_form_pick's bit mask)
 
 
 @numba.njit(inline="always")
-def _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, out, count):
+def _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, out, count, angles):
     """The wrist answers for one answer (q1, q2, q3) of the position, stored from index count;
     returns the new count. position: the flag of (q1, q2, q3) (closed_form_pick): 1.0 exact, 0.0
     approximate, -1.0 least squares (the wrist centre is out of this branch's reach whatever the
-    wrist does: no polish makes it an answer)."""
+    wrist does: no polish makes it an answer). angles: store takes the angles too (store_angles);
+    q1-q3's are computed once for the wrist's answers."""
     h1, h2, h3, h4, h5, h6 = vec(g, 0), vec(g, 3), vec(g, 6), vec(g, 9), vec(g, 12), vec(g, 15)
     x4 = vec(g, 42)
     # Rw y = R3^T R2^T R1^T R y and Rw^T y = R^T R1 R2 R3 y
@@ -65,6 +67,8 @@ def _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, o
     y = h4 if prismatic3 else rot(h3, c3, s3, h4)
     y = rot(h1, c1, s1, rot(h2, c2, s2, y))
     Rwt_h4 = mat_t(r0, r1, r2, y)
+    a1, a2 = (atan2_unit(s1, c1), atan2_unit(s2, c2)) if angles else (0.0, 0.0)
+    a3 = c3 if prismatic3 else (atan2_unit(s3, c3) if angles else 0.0)
     ca, sa, cb, sb, count5, exact5 = sp4_towards(h4, h5, h6, v)
     for i5 in range(count5):
         c5, s5 = (ca, sa) if i5 == 0 else (cb, sb)
@@ -76,16 +80,17 @@ def _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, o
         if not prismatic3:
             z = rot(h3, c3, -s3, z)
         c4, s4 = sp1(h4, x4, z)
+        wrist = (atan2_unit(s4, c4), atan2_unit(s5, c5), atan2_unit(s6, c6)) if angles else (0.0, 0.0, 0.0)
         store(out, count, min(position, 1.0 if exact5 else 0.0), (c1, c2, c3, c4, c5, c6), (s1, s2, s3, s4, s5, s6),
-              _PRISMATIC3 if prismatic3 else 0)
+              _PRISMATIC3 if prismatic3 else 0, (a1, a2, a3) + wrist)
         count += 1
     return count
 
 
 @numba.njit(inline="always")
-def _spherical(g, variant, t0, t1, t2, p, store, out):
+def _spherical(g, variant, t0, t1, t2, p, store, out, angles):
     """Every answer of the spherical-wrist family ``variant`` for the pose (rotation columns t0,
-    t1, t2, position p), each passed to store; returns their count."""
+    t1, t2, position p), each passed to store; returns their count. angles: as for _wrist."""
     h1, h2, h3 = vec(g, 0), vec(g, 3), vec(g, 6)
     o1, o2, o3, c, u = vec(g, 18), vec(g, 21), vec(g, 24), vec(g, 27), vec(g, 30)
     p12 = vec(g, 45)
@@ -105,7 +110,7 @@ def _spherical(g, variant, t0, t1, t2, p, store, out):
                 c3, s3 = (cc, sc) if i3 == 0 else (cd, sd)
                 c2, s2 = sp1(h2, add(sub(o3, o2), rot(h3, c3, s3, sub(c, o3))), w1)
                 position = 1.0 if exact1 and exact3 else -1.0
-                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, False, position, store, out, count)
+                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, False, position, store, out, count, angles)
     elif variant == TWO_INTERSECTING or variant == TWO_INTERSECTING_PRISMATIC:
         wp = sub(w, p12)
         r = math.sqrt(dot(wp, wp))
@@ -132,13 +137,13 @@ def _spherical(g, variant, t0, t1, t2, p, store, out):
             for i12 in range(count12):
                 c1, s1, c2, s2 = (c1a, s1a, c2a, s2a) if i12 == 0 else (c1b, s1b, c2b, s2b)
                 position = 1.0 if exact3 and exact12 else -1.0
-                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, out, count)
+                count = _wrist(g, r0, r1, r2, c1, s1, c2, s2, c3, s3, prismatic3, position, store, out, count, angles)
     else:
         sols, n5, exact5 = sp5(sub(o1, o2), neg(h1), sub(w, o1), h2, sub(o3, o2), h3, sub(c, o3))
         for i in range(n5):
             o = 6 * i
             count = _wrist(g, r0, r1, r2, sols[o], sols[o + 1], sols[o + 2], sols[o + 3], sols[o + 4], sols[o + 5],
-                           False, 1.0 if exact5 else 0.0, store, out, count)  # sp5's roots: polished
+                           False, 1.0 if exact5 else 0.0, store, out, count, angles)  # sp5's roots: polished
     return count
 
 
@@ -149,7 +154,7 @@ def _spherical(g, variant, t0, t1, t2, p, store, out):
 @numba.njit(cache=True)
 def _seed(g, variant, mirrored, target, q0, lower, upper, continuous, q, work):
     t0, t1, t2, p = inverse_pose_columns(target) if mirrored else pose_columns(target)
-    count = _spherical(g, variant, t0, t1, t2, p, store_rows, (work,))
+    count = _spherical(g, variant, t0, t1, t2, p, store_rows, (work,), False)
     prismatic = _PRISMATIC3 if variant == TWO_INTERSECTING_PRISMATIC else 0
     if mirrored:
         reverse_rows(work, count)
@@ -160,7 +165,7 @@ def _seed(g, variant, mirrored, target, q0, lower, upper, continuous, q, work):
 @numba.njit(cache=True)
 def _all(g, variant, mirrored, target, q_out, exact_out):
     t0, t1, t2, p = inverse_pose_columns(target) if mirrored else pose_columns(target)
-    count = _spherical(g, variant, t0, t1, t2, p, store_angles, (q_out, exact_out))
+    count = _spherical(g, variant, t0, t1, t2, p, store_angles, (q_out, exact_out), True)
     if mirrored:
         reverse_angles(q_out, count)
     return count

@@ -406,8 +406,8 @@ class AllSolver:
                 if closed == 1.0:
                     label = self._label
                     return AllSolutions(q, meta, complete == 1.0 and self._complete, singular == 1.0, self._method,
-                                        None if label is None else (
-                                            lambda q, g=self._geometry, T=target: label(g, T, q)), int(candidates))
+                                        None if label is None else (label, self._geometry, target.copy()),
+                                        int(candidates))
                 return AllSolutions(q, meta, False, singular == 1.0, "sampling", None, int(candidates))
         return _checked(self.robot, target, q0, accept, self._keywords)
 
@@ -540,8 +540,7 @@ def checked_ik_all(robot, target, attempts=64, *, q0=None, metric="max", turns=F
         method = f"closed_form:{form}" if summary[5] == 1.0 else "sampling"
         q, meta = _filtered(robot, q, meta, accept)
         label = BRANCH_FUNCTIONS.get(form) if summary[5] == 1.0 else None
-        branches = None if label is None else (
-            lambda q, g=robot.module.CLOSED_FORM_GEOMETRY, T=r.target: label(g, T, q))
+        branches = None if label is None else (label, robot.module.CLOSED_FORM_GEOMETRY, np.array(r.target))
         # an exact family lists every branch; a search family's roots may miss one
         complete = summary[0] == 1.0 and str(getattr(robot.module, "CLOSED_FORM_METHOD", "")).startswith("exact")
         return AllSolutions(q, meta, complete=bool(complete), singular=bool(summary[1] == 1.0),

@@ -163,8 +163,9 @@ class AllSolutions:
     __slots__ = ("q", "_meta", "complete", "singular", "method", "_branches", "candidates")
 
     def __init__(self, q, meta, complete, singular, method, branches=None, candidates=0):
-        """q: (k, n); meta: (k, 8) as ``all_solutions_core`` writes it; branches: None, or a
-        callable q -> (k, 3) signs (made when first read)."""
+        """q: (k, n); meta: (k, 8) as ``all_solutions_core`` writes it; branches: None, or
+        (label, g, target) for the signs label(g, target, q) (k, 3), made when first read (target:
+        the call's own copy, as the caller may reuse its array for the next target)."""
         self.q = q
         self._meta = meta
         self.complete = complete
@@ -176,9 +177,11 @@ class AllSolutions:
     @property
     def branches(self):
         """(k, 3) int8 branch signs (shoulder, elbow, wrist), or None (ikgen.runtime.branches)."""
-        if callable(self._branches):
-            self._branches = self._branches(self.q)
-        return self._branches
+        branches = self._branches
+        if type(branches) is tuple:
+            label, g, target = branches
+            branches = self._branches = label(g, target, self.q)
+        return branches
 
     def __len__(self):
         return self.q.shape[0]

@@ -75,3 +75,31 @@ def test_cli_all_prints_the_labels_and_the_completeness():
     assert len(set(labels)) == out["count"] >= 2
     text = run_cli("solve", ROBOTS / "ur5.yaml", "--target", "0.3", "0.2", "0.4", "--rpy", "pi", "0", "0", "--all")
     assert "(the complete set)" in text.stdout and "shoulder" in text.stdout
+
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560"])
+def test_the_labels_are_of_the_call_s_target_after_the_caller_reuses_its_array(name):
+    """A control loop fills one target array in place call after call: answers kept from an
+    earlier call still carry the labels of the target they were found for."""
+    from ikgen.runtime.branches import BRANCH_FUNCTIONS
+
+    robot = _robot(name)
+    rng = np.random.default_rng(8)
+    calls = (robot.ik_all, robot.all_solver(),
+             lambda T: robot.ik_all(T, q0=robot.default_q0.tolist()))  # a list q0: the checked path
+    changed = 0
+    for call in calls:
+        for _ in range(10):
+            T = robot.fk(robot.random_q(rng))
+            fresh = robot.ik_all(T.copy())
+            expected = {tuple(np.round(q, 6)): tuple(b) for q, b in zip(fresh.q, fresh.branches)}
+            sols = call(T)
+            T[...] = robot.fk(robot.random_q(rng))  # the next target, written into the same array
+            labels = sols.branches
+            assert len(labels) == len(expected)
+            for q, b in zip(sols.q, labels):
+                assert tuple(b) == expected[tuple(np.round(q, 6))]
+            stale = BRANCH_FUNCTIONS[robot.module.CLOSED_FORM](robot.module.CLOSED_FORM_GEOMETRY, T, sols.q)
+            changed += bool((stale != labels).any())  # what labels read from the overwritten array are
+    assert changed  # the test would have seen labels read from the overwritten array

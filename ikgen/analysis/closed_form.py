@@ -15,9 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ikgen.analysis.families import POE_TOL, classify
+from ikgen.analysis.families import POE_TOL, classify, meet
 from ikgen.codegen.kernel_source import python_function
-from ikgen.runtime.family_geometry import pack_geometry
+from ikgen.runtime.family_geometry import MEET_TOL, meeting_point, pack_geometry
 from ikgen.runtime.rotations import axis_angle_matrix
 
 _CHECK_Q = ((0.3, -0.7, 1.1, -1.9, 2.3, -2.9, 0.5), (-2.2, 1.4, -0.4, 0.9, -1.3, 2.6, -0.8),
@@ -97,3 +97,43 @@ def closed_form(spec, kernels):
     if kind is None:
         return None, []
     return kind, clean_floats(pack_geometry(kind, axes, points, M))
+
+
+def _meeting(axes, points, joints, reach):
+    """The point where the revolute axes ``joints`` (2 or 3) meet, or None: the first two clearly
+    not parallel and meeting, the third (if any) through their meeting point (families.meet's
+    tolerance)."""
+    i, j = joints[0], joints[1]
+    if not meet(points[i], axes[i], points[j], axes[j], reach):
+        return None
+    c = meeting_point(points[i], axes[i], points[j], axes[j])
+    for k in joints[2:]:
+        if float(np.linalg.norm(np.cross(c - points[k], axes[k]))) > MEET_TOL * reach:
+            return None
+    return c
+
+
+def jacobian_wrist(spec, kernels):
+    """[first, count, tool, cx, cy, cz]: the axes first .. first + count - 1 of a 6-joint pose arm
+    meet in one point c (count 3: a spherical wrist, or a spherical joint at the base; count 2: two
+    axes), at the tool end (tool 1.0, c in the tool frame) or at the base (0.0, c in the base
+    frame); ik_all's singularity test takes det J from them (all_solutions_core.wrist_det).
+    Zeros when no such axes (count 0). Any arm, with or without a closed form."""
+    none = [0.0] * 6
+    if spec.task != "pose" or spec.dof != 6:
+        return none
+    chain = chain_at_zero(spec, kernels)
+    if chain is None:
+        return none
+    axes, points, M, reach = chain
+    revolute = [j.type == "revolute" for j in spec.joints]
+    for joints, tool in (((3, 4, 5), True), ((0, 1, 2), False), ((4, 5), True), ((0, 1), False)):
+        if not all(revolute[k] for k in joints):
+            continue
+        c = _meeting(axes, points, joints, reach)
+        if c is None:
+            continue
+        if tool:  # fixed in the tool frame: c_tool = M^-1 c
+            c = M[:3, :3].T @ (c - M[:3, 3])
+        return clean_floats([joints[0], len(joints), 1.0 if tool else 0.0, *c])
+    return none

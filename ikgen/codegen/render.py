@@ -7,8 +7,7 @@ from __future__ import annotations
 
 import string
 
-from ikgen.analysis.closed_form import closed_form
-from ikgen.analysis.closed_form import clean_floats
+from ikgen.analysis.closed_form import clean_floats, closed_form, jacobian_wrist
 from ikgen.analysis.families import family_doc, family_method
 from ikgen.analysis.free_joint import free_joint_doc, free_joint_geometry, free_joint_table, plain_start_joint
 from ikgen.analysis.start_table import start_table
@@ -85,6 +84,9 @@ CLOSED_FORM_JOINTS = $closed_form_joints
 CLOSED_FORM_GEOMETRY = np.array($closed_form_geometry)  # family_geometry.pack_geometry's layout
 closed_form_seed = $closed_form_start  # the answer nearest q0 within the limits (the DLS start)
 closed_form_all = $closed_form_all  # every raw answer (runtime/family_solvers.py)$free_constants
+# axes that meet in one point, for ik_all's singularity test (all_solutions_core.wrist_det): first
+# joint, count (0: none), 1.0 when the point is fixed in the tool frame (else the base's), the point
+JACOBIAN_WRIST = np.array($jacobian_wrist)
 
 
 # float64 entries of solve_into's ws: info (8), the task value F, the Jacobian J, the loop's scratch
@@ -249,9 +251,9 @@ def all_into(target, q0, lower, upper, continuous, params, params_full, ip_each,
         return -1
     return _all_solutions.all_solutions(
         _solve_own_limits, _confirm, $closed_form_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
-                                                          CLOSED_FORM_GEOMETRY),
+                                                          CLOSED_FORM_GEOMETRY, JACOBIAN_WRIST),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, $task_dim, $dof),
-        ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
+        $value_matrix, ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
 
 
 @numba.njit(cache=True)
@@ -266,9 +268,9 @@ def all_locked_into(target, q0, lower, upper, continuous, params, params_full, i
         return -1
     return _all_solutions.all_solutions(
         _solve_within, _confirm, _families.no_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
-                                                        CLOSED_FORM_GEOMETRY),
+                                                        CLOSED_FORM_GEOMETRY, JACOBIAN_WRIST),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, $task_dim, $dof),
-        ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
+        $value_matrix, ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
 $free_entry
 
 # all_into with its arrays passed by address (ikgen.runtime.all_solutions_core has the layout): the
@@ -339,9 +341,9 @@ def all_free_into(target, q0, lower, upper, continuous, params, params_full, ip_
         return -1
     return _all_solutions.all_solutions(
         _solve_within, _confirm, _free_joint.free_all, ($dof, $task_dim, lower, upper, continuous, REVOLUTE,
-                                                         (FREE_JOINT_GEOMETRY, free)),
+                                                         (FREE_JOINT_GEOMETRY, free), JACOBIAN_WRIST),
         target, q0, params, params_full, ip_each, ip_full, aparams, metric_w, _view2d(ws, _J_AT, $task_dim, $dof),
-        ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
+        $value_matrix, ws, hist, (raw_q, raw_exact, base, base_meta, q_out, meta, summary))
 
 
 @numba.njit(cache=True)
@@ -390,7 +392,8 @@ def _free_joint_parts(spec, kernels):
     rows = "FREE_JOINTS = (\n" + "".join(f"    {row!r},\n" for row in free_joint_doc(table)) + ")"
     return {"free_import": "\nfrom ikgen.runtime import free_joint as _free_joint",
             "free_constants": _FREE_CONSTANTS.substitute(rows=rows, geometry=_floats(geometry)),
-            "free_entry": _FREE_ENTRY.substitute(dof=spec.dof, task_dim=spec.task_dim, free_buffer=FREE_BUFFER),
+            "free_entry": _FREE_ENTRY.substitute(dof=spec.dof, task_dim=spec.task_dim, free_buffer=FREE_BUFFER,
+                                            value_matrix="_view2d(ws, _F_AT, 4, 4)"),
             "loop_start": "_free_joint.free_joint_seed", "loop_geometry": "FREE_JOINT_GEOMETRY"}, table
 
 
@@ -471,6 +474,8 @@ def render_module(spec, model, source_label: str) -> str:
         closed_form_joints=repr(tuple(range(5, -1, -1)) if form and form.endswith("_mirrored")
                                 else tuple(range(spec.dof)) if form else ()),
         closed_form_geometry=_floats(geometry),
+        jacobian_wrist=_floats(jacobian_wrist(spec, kernels)),
+        value_matrix="_view2d(ws, _F_AT, 4, 4)" if spec.task == "pose" else f"_view2d(ws, _J_AT, {spec.task_dim}, {spec.dof})",
         closed_form_start=closed_form_start,
         closed_form_all=f"_families.{form}_all" if form else "_families.no_all",
         target_ok="_lie.pose_target_ok" if spec.task == "pose" else "_lie.all_finite",

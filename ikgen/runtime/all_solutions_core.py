@@ -83,19 +83,25 @@ def _same(a, b, n, revolute, tol):
     return True
 
 
+@numba.njit(inline="always")
+def _det_clears(det, n, big, frob):
+    """|det J| bounds J's smallest singular value from below, s_min >= |det J| / |J|_F^(n - 1)
+    (frob = |J|_F^2), and every pivot of full pivoting is at least s_min / n (it is the largest
+    entry of a Schur complement of J, whose smallest singular value is at least J's): True when
+    that bound clears _singular's threshold twice over, a proof that its test passes."""
+    # |det| >= 2 n SINGULAR_PIVOT big |J|_F^(n - 1), squared (no square root or pow)
+    bound = 2.0 * n * SINGULAR_PIVOT * big
+    rhs = bound * bound
+    for _ in range(n - 1):
+        rhs *= frob
+    return det * det >= rhs
+
+
 @numba.njit(cache=True)
-def _clearly_regular(J, n, big, work):
-    """A cheap proof that _singular's test passes: |det J| (elimination with partial pivoting on a
-    copy in work) bounds J's smallest singular value from below, s_min >= |det J| / |J|_F^(n - 1),
-    and every pivot of full pivoting is at least s_min / n (it is the largest entry of a Schur
-    complement of J, whose smallest singular value is at least J's). True when that bound clears
-    the threshold twice over; False says nothing (the full test decides)."""
-    frob = 0.0
-    for r in range(n):
-        for c in range(n):
-            v = J[r, c]
-            work[r * n + c] = v
-            frob += v * v
+def _clearly_regular(work, n, big, frob):
+    """_det_clears with det J by elimination with partial pivoting, for J (n, n) copied row-major
+    into work (which this overwrites), its largest entry big and |J|_F^2 frob; False says nothing
+    (the full test decides)."""
     det = 1.0
     for k in range(n):
         pr, pv = k, abs(work[k * n + k])
@@ -114,21 +120,74 @@ def _clearly_regular(J, n, big, work):
             f = work[r * n + k] * inv
             for c in range(k + 1, n):
                 work[r * n + c] -= f * work[k * n + c]
-    # |det| >= 2 n SINGULAR_PIVOT big |J|_F^(n - 1), squared (no square root or pow)
-    bound = 2.0 * n * SINGULAR_PIVOT * big
-    rhs = bound * bound
-    for _ in range(n - 1):
-        rhs *= frob
-    return det * det >= rhs
+    return _det_clears(det, n, big, frob)
+
+
+@numba.njit(inline="always")
+def _det3(a, b, c):
+    """det [a b c] of three 3-vectors (tuples): a . (b x c)."""
+    return (a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2])
+            + a[2] * (b[0] * c[1] - b[1] * c[0]))
+
+
+@numba.njit(inline="always")
+def _linear_about(J, i, dx, dy, dz):
+    """Column i's linear part about the point p + d: v_i + w_i x d (J's v about p)."""
+    wx, wy, wz = J[3, i], J[4, i], J[5, i]
+    return J[0, i] + (wy * dz - wz * dy), J[1, i] + (wz * dx - wx * dz), J[2, i] + (wx * dy - wy * dx)
+
+
+@numba.njit(inline="always")
+def _angular(J, i):
+    return J[3, i], J[4, i], J[5, i]
 
 
 @numba.njit(cache=True)
-def _singular(J, m, n, work, lower, upper):
+def wrist_det(J, F, wrist):
+    """det J for a 6-joint pose arm whose axes first .. first + count - 1 meet in one point c:
+    three at the tool end (a spherical wrist: first 3) or at the base (first 0), or two (first 4 at
+    the tool end, 0 at the base). wrist: float64[6] = first, count, 1.0 when c is fixed in the tool
+    frame (the tool-end joints) else 0.0, c in that frame (the generated module's JACOBIAN_WRIST).
+    J (6, 6) [v; w] with v about the tool point p of F (4, 4), the pose J was evaluated at. About c
+    the linear parts of those columns vanish, so the Laplace expansion along the three linear rows
+    has one term (count 3) or four (count 2) of two 3x3 determinants each, with no pivoting."""
+    first, count = int(wrist[0]), int(wrist[1])
+    if wrist[2] != 0.0:  # d = c - p = R c_tool
+        dx = F[0, 0] * wrist[3] + F[0, 1] * wrist[4] + F[0, 2] * wrist[5]
+        dy = F[1, 0] * wrist[3] + F[1, 1] * wrist[4] + F[1, 2] * wrist[5]
+        dz = F[2, 0] * wrist[3] + F[2, 1] * wrist[4] + F[2, 2] * wrist[5]
+    else:
+        dx, dy, dz = wrist[3] - F[0, 3], wrist[4] - F[1, 3], wrist[5] - F[2, 3]
+    if count == 3:
+        if first == 3:
+            return (_det3(_linear_about(J, 0, dx, dy, dz), _linear_about(J, 1, dx, dy, dz),
+                          _linear_about(J, 2, dx, dy, dz)) * _det3(_angular(J, 3), _angular(J, 4), _angular(J, 5)))
+        return -(_det3(_linear_about(J, 3, dx, dy, dz), _linear_about(J, 4, dx, dy, dz),
+                       _linear_about(J, 5, dx, dy, dz)) * _det3(_angular(J, 0), _angular(J, 1), _angular(J, 2)))
+    # two meeting axes: the linear minors of three of the other four columns, signs (-1)^(6 + their
+    # 1-based column numbers' sum), times the angular minor of the fourth and the two
+    if first == 4:
+        v0, v1, v2, v3 = (_linear_about(J, 0, dx, dy, dz), _linear_about(J, 1, dx, dy, dz),
+                          _linear_about(J, 2, dx, dy, dz), _linear_about(J, 3, dx, dy, dz))
+        w4, w5 = _angular(J, 4), _angular(J, 5)
+        return (-_det3(v1, v2, v3) * _det3(_angular(J, 0), w4, w5) + _det3(v0, v2, v3) * _det3(_angular(J, 1), w4, w5)
+                - _det3(v0, v1, v3) * _det3(_angular(J, 2), w4, w5) + _det3(v0, v1, v2) * _det3(_angular(J, 3), w4, w5))
+    v2, v3, v4, v5 = (_linear_about(J, 2, dx, dy, dz), _linear_about(J, 3, dx, dy, dz),
+                      _linear_about(J, 4, dx, dy, dz), _linear_about(J, 5, dx, dy, dz))
+    w0, w1 = _angular(J, 0), _angular(J, 1)
+    return (-_det3(v3, v4, v5) * _det3(w0, w1, _angular(J, 2)) + _det3(v2, v4, v5) * _det3(w0, w1, _angular(J, 3))
+            - _det3(v2, v3, v5) * _det3(w0, w1, _angular(J, 4)) + _det3(v2, v3, v4) * _det3(w0, w1, _angular(J, 5)))
+
+
+@numba.njit(cache=True)
+def _singular(J, F, m, n, work, lower, upper, wrist):
     """Does J (m, n) lose rank in the columns of the joints that move (a locked joint, lower ==
     upper, is left out), when they are m? Gaussian elimination with full pivoting on a copy of
-    those columns in work (m * m): the smallest pivot against the largest entry (for a square J
-    without a locked joint after _clearly_regular's cheaper proof that it does not, which settles
-    most answers). Redundant arms (more moving joints than task rows): never."""
+    those columns in work (m * m): the smallest pivot against the largest entry. For a square J
+    without a locked joint a cheaper proof that it does not comes first, which settles most
+    answers: det J from the meeting axes (wrist_det; wrist[1] > 0), else by partial pivoting
+    (_clearly_regular). F: the pose J was evaluated at (wrist_det). Redundant arms (more moving
+    joints than task rows): never."""
     free = 0
     for c in range(n):
         if lower[c] != upper[c]:
@@ -136,14 +195,36 @@ def _singular(J, m, n, work, lower, upper):
     if free != m:
         return False
     big = 0.0
-    for r in range(m):
-        for c in range(n):
-            if lower[c] != upper[c]:
-                big = max(big, abs(J[r, c]))
-    if big == 0.0:
-        return True
-    if free == n and _clearly_regular(J, n, big, work):
-        return False
+    if free == n:  # every joint moves: the largest entry and |J|_F^2 in one pass
+        frob = 0.0
+        if wrist[1] > 0.0:
+            for r in range(n):
+                for c in range(n):
+                    v = J[r, c]
+                    big = max(big, abs(v))
+                    frob += v * v
+            if big == 0.0:
+                return True
+            if _det_clears(wrist_det(J, F, wrist), n, big, frob):
+                return False
+        else:
+            for r in range(n):
+                for c in range(n):
+                    v = J[r, c]
+                    work[r * n + c] = v
+                    big = max(big, abs(v))
+                    frob += v * v
+            if big == 0.0:
+                return True
+            if _clearly_regular(work, n, big, frob):
+                return False
+    else:
+        for r in range(m):
+            for c in range(n):
+                if lower[c] != upper[c]:
+                    big = max(big, abs(J[r, c]))
+        if big == 0.0:
+            return True
     for r in range(m):
         k = 0
         for c in range(n):
@@ -337,16 +418,17 @@ def _expand(base, base_meta, count, n, lower, upper, continuous, revolute, turns
 
 @numba.njit(inline="always")  # inlined into each generated all_into: the kernels become static calls
 def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, params_full, ip_each, ip_full, aparams,
-                  metric_w, J, ws, hist, buffers):
+                  metric_w, J, F, ws, hist, buffers):
     """Every answer of target; see the module docstring for the arguments. solve(target, q0, params,
     iparams, q_out, ws, hist, lower, upper, continuous): one solve of the loop within those limits,
-    its info vector in ws[0:8] and its Jacobian in J, a view of ws (the module's solve_into, or the loop inlined
-    with other limits for a locked joint). confirm(target, q, params, iparams, ws) -> error: one FK
-    and Jacobian evaluation at q and the loop's error measure there; below tol, ws[0:8] and J are
-    as the loop leaves them after confirming q without an iteration, and the loop is not called (a
-    closed-form root within the limits is most often exact to rounding). arm: (n, m,
-    lower, upper, continuous, revolute, closed_form_geometry)."""
-    n, m, lower, upper, continuous, revolute, closed_form_geometry = arm
+    its info vector in ws[0:8], its task value in F and its Jacobian in J, views of ws (the module's
+    solve_into, or the loop inlined with other limits for a locked joint). confirm(target, q, params,
+    iparams, ws) -> error: one FK and Jacobian evaluation at q and the loop's error measure there;
+    below tol, ws[0:8], F and J are as the loop leaves them after confirming q without an
+    iteration, and the loop is not called (a closed-form root within the limits is most often exact
+    to rounding). arm: (n, m, lower, upper, continuous, revolute, closed_form_geometry, wrist), wrist
+    the module's JACOBIAN_WRIST (wrist_det; count 0: none)."""
+    n, m, lower, upper, continuous, revolute, closed_form_geometry, wrist = arm
     raw_q, raw_exact, base, base_meta, q_out, meta, summary = buffers
     info = ws[0:8]
     tol = params[0]
@@ -408,7 +490,7 @@ def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, para
         else:
             solve(target, start, p, ip, spare, ws, hist, lower, upper, continuous)
         if info[0] == CONVERGED:  # J: the loop's last evaluation, at the answer it confirmed
-            s = _singular(J, m, n, work, lower, upper)
+            s = _singular(J, F, m, n, work, lower, upper, wrist)
             singular = singular or s
             count = _keep(spare, info, exact, s, base, base_meta, count, n, revolute, same_tol)
             missed = k == starts

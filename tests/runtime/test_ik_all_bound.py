@@ -98,9 +98,10 @@ def test_clearly_regular_never_contradicts_the_full_pivoting_test():
         if k % 3 == 0:  # nearly rank-deficient: one row a mix of the others
             A[5] = A[:5].T @ rng.normal(size=5) + rng.normal(size=6) * 10.0 ** rng.uniform(-9, -3)
         big = float(np.abs(A).max())
-        if all_solutions_core._clearly_regular(A, 6, big, work):
+        work[:] = A.ravel()
+        if all_solutions_core._clearly_regular(work, 6, big, float((A * A).sum())):
             settled += 1
-            assert not all_solutions_core._singular(A, 6, 6, work, -np.ones(6), np.ones(6))
+            assert not all_solutions_core._singular(A, np.eye(4), 6, 6, work, -np.ones(6), np.ones(6), np.zeros(6))
             assert np.linalg.svd(A, compute_uv=False)[-1] >= 6e-6 * big  # sigma_min >= n * threshold
     assert settled > 1000  # it settles the common case
 
@@ -116,8 +117,8 @@ def test_a_locked_joints_column_is_left_out_of_the_singularity_test():
         if k % 2:
             A[:, 5] = A[:, :5] @ rng.normal(size=5)  # rank 5
         J = np.insert(A, 2, rng.normal(size=6), axis=1)  # the locked joint's column: any values
-        assert all_solutions_core._singular(J, 6, 7, work, lower, upper) == bool(k % 2)
-        assert not all_solutions_core._singular(J, 6, 7, work, -np.ones(7), np.ones(7))  # redundant: never
+        assert all_solutions_core._singular(J, np.eye(4), 6, 7, work, lower, upper, np.zeros(6)) == bool(k % 2)
+        assert not all_solutions_core._singular(J, np.eye(4), 6, 7, work, -np.ones(7), np.ones(7), np.zeros(6))  # redundant: never
 
 
 def test_threads_get_the_serial_answers(planar2r):

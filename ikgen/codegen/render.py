@@ -37,7 +37,6 @@ from ikgen.runtime._numba_ext import bools_at as _bools_at
 from ikgen.runtime._numba_ext import floats_at as _floats_at
 from ikgen.runtime._numba_ext import ints_at as _ints_at
 from ikgen.runtime._numba_ext import view2d as _view2d
-from ikgen.runtime.trig import sin_cos as _sin_cos
 
 FORMAT_VERSION = $format_version
 NAME = $name

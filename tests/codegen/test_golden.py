@@ -70,8 +70,8 @@ def test_check_and_load_catch_a_hand_edited_file(tmp_path):
     assert run_cli("build", "robots/planar2r.yaml", cwd=project).returncode == 0
     module = project / "generated" / "planar2r.py"
     text = module.read_text()
-    edited = text.replace("_sin_cos(q0)", "_sin_cos(q0 + 0.1)", 1)
-    assert edited != text
+    edited = text.replace("math.cos(q0)", "math.cos(q0 + 0.1)", 1)
+    assert edited != text  # the edit took
     module.write_text(edited)
     proc = run_cli("check", cwd=project)
     assert proc.returncode == 1 and "edited by hand" in proc.stdout

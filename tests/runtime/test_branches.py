@@ -78,6 +78,7 @@ def test_cli_all_prints_the_labels_and_the_completeness():
 
 
 
+@pytest.mark.slow  # compiles the arms' ik_all (60-80 s from a cold cache), as the tests above
 @pytest.mark.parametrize("name", ["ur5", "puma560"])
 def test_the_labels_are_of_the_call_s_target_after_the_caller_reuses_its_array(name):
     """A control loop fills one target array in place call after call: answers kept from an

@@ -56,7 +56,10 @@ def _wrist_of(rows, rng, tmp_path, name):
     return np.array(jacobian_wrist(spec, plan_kernels(build_model(spec))[0]))
 
 
-@pytest.mark.parametrize("family", sorted(CASES))
+# one case in the fast subset; the others (each a random chain's kernels and a bisection per
+# configuration, 4-12 s) with the slow tests
+@pytest.mark.parametrize("family", [f if f == "three_parallel" else pytest.param(f, marks=pytest.mark.slow)
+                                    for f in sorted(CASES)])
 def test_the_meeting_axes_give_det_j(family, tmp_path):
     rng = np.random.default_rng(sum(map(ord, family)) + 1)
     rows = _rows(family, rng)

@@ -195,29 +195,19 @@ def _singular(J, F, m, n, work, lower, upper, wrist):
     if free != m:
         return False
     big = 0.0
-    if free == n:  # every joint moves: the largest entry and |J|_F^2 in one pass
+    if free == n:  # every joint moves: the copy, the largest entry and |J|_F^2 in one pass
         frob = 0.0
-        if wrist[1] > 0.0:
-            for r in range(n):
-                for c in range(n):
-                    v = J[r, c]
-                    big = max(big, abs(v))
-                    frob += v * v
-            if big == 0.0:
-                return True
-            if _det_clears(wrist_det(J, F, wrist), n, big, frob):
-                return False
-        else:
-            for r in range(n):
-                for c in range(n):
-                    v = J[r, c]
-                    work[r * n + c] = v
-                    big = max(big, abs(v))
-                    frob += v * v
-            if big == 0.0:
-                return True
-            if _clearly_regular(work, n, big, frob):
-                return False
+        for r in range(n):
+            for c in range(n):
+                v = J[r, c]
+                work[r * n + c] = v
+                big = max(big, abs(v))
+                frob += v * v
+        if big == 0.0:
+            return True
+        if (_det_clears(wrist_det(J, F, wrist), n, big, frob) if wrist[1] > 0.0
+                else _clearly_regular(work, n, big, frob)):
+            return False
     else:
         for r in range(m):
             for c in range(n):

@@ -22,7 +22,6 @@ import math
 import numba
 
 from ikgen.runtime.closed_form_pick import (
-    angle_pi,
     atan2_unit,
     inverse_pose_columns,
     pick_nearest,
@@ -32,6 +31,7 @@ from ikgen.runtime.closed_form_pick import (
     store_angles,
     store_rows,
 )
+from ikgen.runtime.joint_space import wrap_angle
 from ikgen.runtime.subproblems import add, dot, mat, mat_t, neg, rot, sp1, sp3, sp4, sp4_towards, sub, vec
 
 # |h . R5 h6|^2 above this: the wrist is near its singularity (axis 6 along axes 2-4) and
@@ -110,7 +110,7 @@ def _three_parallel(g, t0, t1, t2, p, store, out, angles):
                 c4_, s4_ = ct * c23 + st * s23, st * c23 - ct * s23
                 a2, a3 = (atan2_unit(s2, c2), atan2_unit(s3, c3)) if angles else (0.0, 0.0)
                 store(out, count, flag, (c1, c2, c3, c4_, c5, c6), (s1, sg2 * s2, sg3 * s3, sg4 * s4_, s5, s6), 0,
-                      (a1, sg2 * a2, sg3 * a3, sg4 * angle_pi(theta - a2 - a3), a5, a6))
+                      (a1, sg2 * a2, sg3 * a3, sg4 * wrap_angle(theta - a2 - a3), a5, a6))
                 count += 1
     return count
 
@@ -129,7 +129,7 @@ def three_parallel_seed(g, target, q0, locked, lower, upper, continuous, q, work
 
 @numba.njit(cache=True)
 def three_parallel_all(g, target, q_out, exact_out):
-    """Every closed-form answer for target (4, 4) T_base_tool: q_out[k] (angles in (-pi, pi],
+    """Every closed-form answer for target (4, 4) T_base_tool: q_out[k] (angles in [-pi, pi],
     limits not applied), exact_out[k] 1.0 exact or 0.0 least squares (the target out of reach);
     q_out: float64[layout.CLOSED_FORM_MAX_ANSWERS, 6], exact_out: float64[MAX]. Returns the count
     (up to 8)."""

@@ -111,15 +111,6 @@ def store_angles(out, k, exact, cs, ss, prismatic, qs):
     exact_out[k] = float(exact)
 
 
-@numba.njit(inline="always")
-def angle_pi(x):
-    """x in (-3 pi, 3 pi] moved by a turn into (-pi, pi] (a difference of three angles)."""
-    if x > math.pi:
-        return x - TWO_PI
-    if x <= -math.pi:
-        return x + TWO_PI
-    return x
-
 
 @numba.njit(cache=True)
 def reverse_rows(work, count):

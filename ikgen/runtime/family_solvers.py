@@ -7,7 +7,7 @@
         entry) or -1, read only by the free-joint start of a 7-joint arm (free_joint.py): a
         6-joint arm's locked solve has no closed-form start
     <family>_all(g, target, q_out, exact_out) -> int
-        every raw answer: q_out float64[layout.CLOSED_FORM_MAX_ANSWERS, 6] (angles in (-pi, pi],
+        every raw answer: q_out float64[layout.CLOSED_FORM_MAX_ANSWERS, 6] (angles in [-pi, pi],
         prismatic values as they are, limits not applied, turns not expanded), exact_out
         float64[MAX] (1.0 exact, 0.0 least squares or approximate: ik_all polishes it, -1.0 least
         squares of a branch out of reach: ik_all skips it; closed_form_pick); returns the count

@@ -2,9 +2,13 @@
 
     python benchmarks/analytic.py [N] [--arms ur5,puma560,kr6r900,general6r,panda_q7] [--out DIR]
 
-ikgen's rows: ``ik_all`` (the AllSolutions arrays), ``all_solver`` (robot.all_solver(): the same
-call with its settings bound), ``all_solver.into`` (the answers written into a caller's array,
-only the count returned), ik_all as a list of IKResult objects, and ``ik`` (one answer).
+ikgen's rows: ``ik_all`` (the call and the read of its ``q`` array), ``all_solver``
+(robot.all_solver(): the same call with its settings bound, and ``q``), ``all_solver.into`` (the
+answers written into a caller's array, only the count returned), ik_all as a list of IKResult
+objects, and ``ik`` (one answer). An arm's methods are timed in turns: the targets in blocks of
+25, each method's calls on a block back to back, in an order rotated from block to block (the
+shared machine's load drifts; a call between other methods' calls runs with cold caches, which
+``benchmarks/ik.py``'s interleaved protocol measures).
 Per arm and method: median and p95 microseconds per call from Python, answers per call, the
 share of targets where the method returned the complete set (against the reference: the union
 of every method's answers that an independent numpy DH product confirms to 1e-9 and that lie
@@ -107,15 +111,33 @@ def _with_locked(q, free_j, value):
     return np.insert(q, free_j, value)
 
 
-def timed(fn, targets, repeat=1):
-    times, outs = [], []
-    for T in targets:
-        t0 = time.perf_counter()
-        out = fn(T)
-        times.append(time.perf_counter() - t0)
-        outs.append(out)
-    us = np.array(times) * 1e6
-    return float(np.median(us)), float(np.percentile(us, 95)), outs
+def timed(methods, targets, block=25):
+    """{name: (median us, p95 us, outputs)} of methods [(name, fn)], timed in turns: the targets in
+    blocks of ``block``, each method's calls on one block back to back (a tight loop, as a caller
+    solving many targets runs), the methods' order rotated from block to block, so that a drift of
+    the shared machine's load reaches every method alike. Each fn is called once first (compiling
+    or warming it), untimed."""
+    for _, fn in methods:
+        fn(targets[0])
+    times = {name: [None] * len(targets) for name, _ in methods}
+    outs = {name: [None] * len(targets) for name, _ in methods}
+    clock = time.perf_counter
+    for b, lo in enumerate(range(0, len(targets), block)):
+        r = b % len(methods)
+        for name, fn in methods[r:] + methods[:r]:
+            t_name, o_name = times[name], outs[name]
+            for k in range(lo, min(lo + block, len(targets))):
+                T = targets[k]
+                t0 = clock()
+                out = fn(T)
+                t1 = clock()
+                t_name[k] = t1 - t0
+                o_name[k] = out
+    result = {}
+    for name, _ in methods:
+        us = np.array(times[name]) * 1e6
+        result[name] = (float(np.median(us)), float(np.percentile(us, 95)), outs[name])
+    return result
 
 
 def into_limits(q, lower, upper):
@@ -161,6 +183,7 @@ def run_arm(name, count, rng):
     targets = [fk(q) for q in qs]
     assert max(pose_error(robot.fk(q), T) for q, T in zip(qs[:20], targets[:20])) < 1e-12, "ikgen FK != DH FK"
     rows, answers = [], {}
+    methods = []  # (name, fn(target), answers of its output): timed together, in turns
     free = None if free_j is None else {robot.joint_names[free_j]: value}
     print(f"{name}: peers", flush=True)
     # the peers, from ikgen's axes (zero configuration; the locked joint at its value)
@@ -194,13 +217,10 @@ def run_arm(name, count, rng):
                     Tt[:3, :3] = T[:3, :3] @ RM.T
                     return peer.IK(Tt)
 
-                med, p95, outs = timed(eaik_call, targets)
-                sols = []
-                for o in outs:
-                    qsol = [_with_locked(np.asarray(x), free_j, value) for x, ls in zip(o.Q, o.is_LS) if not ls]
-                    sols.append(qsol)
-                answers["EAIK"] = sols
-                rows.append(["EAIK", med, p95, sols])
+                def eaik_answers(o):
+                    return [_with_locked(np.asarray(x), free_j, value) for x, ls in zip(o.Q, o.is_LS) if not ls]
+
+                methods.append(("EAIK", eaik_call, eaik_answers))
     except Exception as exc:  # a peer that fails to build is reported, not fatal
         notes.append(f"EAIK: {type(exc).__name__}: {exc}")
     if free_j is None:
@@ -228,37 +248,34 @@ def run_arm(name, count, rng):
                     R = T[:3, :3] @ RM.T
                     return peer.get_ik((R.T if transpose else R).tolist(), T[:3, 3].tolist())
 
-                med, p95, outs = timed(geo_call, targets)
-                sols = [[np.asarray(x) for x, ls in o if not ls] for o in outs]
-                answers["ik-geo"] = sols
-                rows.append(["ik-geo", med, p95, sols])
+                methods.append(("ik-geo", geo_call, lambda o: [np.asarray(x) for x, ls in o if not ls]))
         except Exception as exc:
             notes.append(f"ik-geo: {type(exc).__name__}: {exc}")
-    # ikgen (the first calls compile)
+    # ikgen (the first calls compile). The ik_all rows time the call and the read of its q array
+    # (the peers' calls return their answers as Python objects)
     print(f"{name}: ikgen (compiling)", flush=True)
     robot.ik_all(targets[0], free=free)
     robot.ik(targets[0])
-    med, p95, outs = timed(lambda T: robot.ik_all(T, free=free), targets)
-    answers["ikgen ik_all"] = [list(s.q) for s in outs]
-    rows.append(["ikgen ik_all", med, p95, outs])
+    methods.append(("ikgen ik_all", lambda T: robot.ik_all(T, free=free).q, list))
     if free is None:  # ik_all with its settings bound: the call, and into a caller's array
         solver = robot.all_solver()
-        solver(targets[0])
-        med, p95, outs = timed(solver, targets)
-        answers["ikgen all_solver"] = [list(s.q) for s in outs]
-        rows.append(["ikgen all_solver", med, p95, outs])
+        methods.append(("ikgen all_solver", lambda T: solver(T).q, list))
         out = np.empty((64, robot.dof))
-        solver.into(targets[0], None, out)
-        med, p95, counts = timed(lambda T: solver.into(T, None, out), targets)
-        answers["ikgen all_solver.into"] = [list(out[:solver.into(T, None, out)].copy()) for T in targets]
-        rows.append(["ikgen all_solver.into", med, p95, counts])
+        methods.append(("ikgen all_solver.into", lambda T: solver.into(T, None, out),
+                        None))  # answers: out's rows, re-read below
     q0 = robot.default_q0
-    med, p95, outs = timed(lambda T: robot.ik(T, q0), targets)
-    answers["ikgen ik"] = [[r.q] if r.converged else [] for r in outs]
-    rows.append(["ikgen ik", med, p95, outs])
-    med, p95, outs = timed(lambda T: list(robot.ik_all(T, free=free)), targets)  # as IKResult objects
-    answers["ikgen ik_all as a list"] = [[r.q for r in o] for o in outs]
-    rows.append(["ikgen ik_all as a list", med, p95, outs])
+    methods.append(("ikgen ik", lambda T: robot.ik(T, q0), lambda r: [r.q] if r.converged else []))
+    methods.append(("ikgen ik_all as a list", lambda T: list(robot.ik_all(T, free=free)),  # as IKResult objects
+                    lambda o: [r.q for r in o]))
+    print(f"{name}: timing {len(methods)} methods in turns", flush=True)
+    results = timed([(method, fn) for method, fn, _ in methods], targets)
+    for method, _, answers_of in methods:
+        med, p95, outs = results[method]
+        if answers_of is None:
+            answers[method] = [list(out[:solver.into(T, None, out)].copy()) for T in targets]
+        else:
+            answers[method] = [answers_of(o) for o in outs]
+        rows.append([method, med, p95, outs])
     # reference: every method's verified answers within the limits, modulo turns (with a locked
     # joint, only those that hold it at its value: ikgen ik's redundant answer moves it)
     reference = []

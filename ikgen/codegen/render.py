@@ -282,8 +282,10 @@ def all_at(target, q0, dest, settings_at, iparams_at, continuous_at, buffers_at,
     from the bool array at continuous_at and the buffers (base_rows and rows rows) from buffers_at:
     data addresses of C-contiguous arrays of at least those sizes that the caller keeps alive
     (unchecked: another address crashes the process). dest (k, DOF): the first answers are copied
-    there too (k = 0: none; all_solver.into's array, so that Python copies nothing). Returns
-    all_into's count, or -2 when q0 is not finite or not within the limits (nothing written)."""
+    there too (k = 0: none; all_solver.into's array, so that Python copies nothing), and packed
+    after the summary for the result (_all_solutions.finish_at). Returns all_into's count with the
+    summary's flags above it (layout.ALL_COUNT_BITS ...), or -2 when q0 is not finite or not within
+    the limits (nothing written)."""
     lower, upper, params, params_full, aparams, metric_w = _all_solutions.settings_at(settings_at, $dof, $task_dim)
     continuous = _bools_at(continuous_at, $dof)
     if q0.shape[0] != $dof or not _all_solutions.q0_within(q0, $dof, lower, upper, continuous):
@@ -295,8 +297,8 @@ def all_at(target, q0, dest, settings_at, iparams_at, continuous_at, buffers_at,
                      _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
                      metric_w, ws, _floats_at(buffers_at, (0, $dof + 1)), raw_q, raw_exact, base, base_meta, q_out,
                      meta, summary)
-    _all_solutions.copy_rows(dest, q_out, count)
-    return count
+    return _all_solutions.finish_at(dest, q_out, meta, summary, count, target, _all_solutions.packed_at(
+        buffers_at, WORKSPACE_SIZE, $dof, base_rows, rows))
 
 
 #: The Python API for this robot: robot.fk(q), robot.jacobian(q), robot.ik(target, ...).
@@ -351,8 +353,8 @@ def all_free_at(target, q0, dest, free, settings_at, iparams_at, continuous_at, 
     \"\"\"all_free_into with the settings and buffers by address, as all_at reads them (the same
     contract); free as all_free_into's, with free[0] = k a joint of FREE_JOINTS and free[1] = v
     within its limits (the caller checks both). Joint k is held at v (its limits v, v; q0's value
-    replaced by v) and the free-joint closed form gives the candidates. Returns the count, -2 when
-    q0 is not finite or not within the limits (nothing written).\"\"\"
+    replaced by v) and the free-joint closed form gives the candidates. Returns as all_at does
+    (the count and flags; -2 when q0 is not finite or not within the limits, nothing written).\"\"\"
     lower0, upper0, params, params_full, aparams0, metric_w = _all_solutions.settings_at(settings_at, $dof, $task_dim)
     continuous0 = _bools_at(continuous_at, $dof)
     if q0.shape[0] != $dof or not _all_solutions.q0_within(q0, $dof, lower0, upper0, continuous0):
@@ -373,8 +375,8 @@ def all_free_at(target, q0, dest, free, settings_at, iparams_at, continuous_at, 
                           _ints_at(iparams_at + 8 * _all_solutions.AT_IPARAMS, _all_solutions.AT_IPARAMS), aparams,
                           metric_w, ws, _floats_at(buffers_at, (0, $dof + 1)), raw_q, raw_exact, base, base_meta,
                           q_out, meta, summary, free)
-    _all_solutions.copy_rows(dest, q_out, count)
-    return count
+    return _all_solutions.finish_at(dest, q_out, meta, summary, count, target, _all_solutions.packed_at(
+        buffers_at, WORKSPACE_SIZE, $dof, base_rows, rows))
 """)
 
 

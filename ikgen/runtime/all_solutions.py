@@ -103,7 +103,7 @@ class _Buffers:
     """The arrays of one all_into call, views of one block (all_solutions_core's all_at layout, so
     all_at takes the block's address); a robot keeps a pool of them: one per call in flight."""
 
-    __slots__ = ("at", "base", "base_meta", "base_rows", "block", "flags", "meta", "q_out", "raw_exact", "raw_q",
+    __slots__ = ("at", "base", "base_meta", "base_rows", "block", "meta", "packed", "q_out", "raw_exact", "raw_q",
                  "rows", "summary", "ws")
 
     def __init__(self, robot, base_rows, rows):
@@ -112,8 +112,7 @@ class _Buffers:
         self.block = np.empty(layout.all_buffers_size(ws_size, n, base_rows, rows))
         self.at = self.block.ctypes.data
         (self.ws, self.raw_q, self.raw_exact, self.base, self.base_meta, self.q_out, self.meta,
-         self.summary) = layout.all_buffer_views(self.block, ws_size, n, base_rows, rows)
-        self.flags = self.summary[:6]  # complete, singular, candidates, distinct, written, closed form
+         self.summary, self.packed) = layout.all_buffer_views(self.block, ws_size, n, base_rows, rows)
 
 
 def _take(robot, base_rows, rows):
@@ -267,6 +266,19 @@ _ndarray = np.ndarray
 _F64 = np.dtype(np.float64)
 _VECTOR_STRIDES = (8,)
 _UNSET = object()
+_COUNT_MASK = (1 << layout.ALL_COUNT_BITS) - 1  # all_at's return value: the count, then the flags
+_PACKED_TAIL = layout.ALL_TARGET_ROOM
+
+
+class _Source:
+    """What a packed AllSolutions reads from the settings that made it: dof, the closed form's
+    method name, whether that method is exact (lists every branch), its branch function and
+    geometry (None: none)."""
+
+    __slots__ = ("dof", "method", "exact", "label", "geometry")
+
+    def __init__(self, dof, method, exact, label, geometry):
+        self.dof, self.method, self.exact, self.label, self.geometry = dof, method, exact, label, geometry
 
 
 class AllSolver:
@@ -288,10 +300,9 @@ class AllSolver:
         k = solver.into(T, q_now, out)      # out[:k]: every answer, nearest q_now first
     """
 
-    __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_complete", "_cont_at", "_entry", "_fast",
-                 "_free_fast", "_geometry", "_ip_at", "_keywords", "_label", "_method", "_no_dest", "_pool", "_q0",
-                 "_q_width",
-                 "_target_strides", "robot")
+    __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_cont_at", "_entry", "_fast",
+                 "_free_fast", "_ip_at", "_keywords", "_no_dest", "_pool", "_q0", "_q_width", "_source",
+                 "_target_strides", "_width", "robot")
 
     def __init__(self, robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
                  options=None, **changes):
@@ -333,12 +344,12 @@ class AllSolver:
         self._q_width = (robot.dof,)
         self._no_dest = np.empty((0, robot.dof))  # all_at's dest when nothing is copied
         self._free_fast = self._fast and hasattr(module, "all_free_at")
+        self._width = robot.dof + 8  # a packed answer: q, then its meta row
         form = module.CLOSED_FORM
-        self._method = f"closed_form:{form}"
         # an exact family lists every branch; a search family's roots may miss one
-        self._complete = str(getattr(module, "CLOSED_FORM_METHOD", "")).startswith("exact")
-        self._label = BRANCH_FUNCTIONS.get(form)
-        self._geometry = getattr(module, "CLOSED_FORM_GEOMETRY", None)
+        self._source = _Source(robot.dof, f"closed_form:{form}",
+                               str(getattr(module, "CLOSED_FORM_METHOD", "")).startswith("exact"),
+                               BRANCH_FUNCTIONS.get(form), getattr(module, "CLOSED_FORM_GEOMETRY", None))
 
     def __repr__(self):
         return f"<ikgen AllSolver of {self.robot.name!r}: {self._keywords!r}>"
@@ -360,7 +371,8 @@ class AllSolver:
         return count
 
     def _run(self, target, q0, dest=None, free=None):
-        """(buffers, count) of one all_at call (all_free_at with the free-joint buffer ``free``), or
+        """(buffers, code) of one all_at call (all_free_at with the free-joint buffer ``free``), code
+        its return value (the count in the low bits, then the flags: layout.ALL_COUNT_BITS ...), or
         None when the request needs ik_all's checked path (a target of another size, not a proper
         pose, q0 not finite or outside the limits). The caller reads the buffers, then gives them
         back to the pool. dest: a C-contiguous float64 (k, n) array the first k answers are copied
@@ -379,11 +391,12 @@ class AllSolver:
         try:
             while True:
                 if free is None:
-                    count = self._entry(target, q0, dest, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+                    code = self._entry(target, q0, dest, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
                 else:
                     entry = self.robot.__dict__.get("_all_free_at_entry") or self._first_free_entry
-                    count = entry(target, q0, dest, free, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
-                if count <= b.rows:
+                    code = entry(target, q0, dest, free, at, self._ip_at, self._cont_at, b.at, b.base_rows, b.rows)
+                count = code & _COUNT_MASK
+                if code < 0 or count <= b.rows:
                     break
                 b = _Buffers(self.robot, b.base_rows, count)  # more answers than rows (turns=True): room for them
         except ValueError:  # an array of the wrong size (a (k, 4) target): the checked path says which
@@ -392,23 +405,31 @@ class AllSolver:
         except ZeroDivisionError:
             pool.append(b)
             raise divides_by_zero() from None
-        if count < 0:
+        if code < 0:
             pool.append(b)
             return None
-        return b, count
+        return b, code
 
     def _solve(self, target, q0, accept):
         if (self._fast and type(target) is _ndarray and target.dtype is _F64 and target.strides == self._target_strides
                 and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
             out = self._run(target, q0)
             if out is not None:
-                q, meta, (complete, singular, candidates, _, _, closed) = self._answers(*out, accept)
-                if closed == 1.0:
-                    label = self._label
-                    return AllSolutions(q, meta, complete == 1.0 and self._complete, singular == 1.0, self._method,
-                                        None if label is None else (label, self._geometry, target.copy()),
-                                        int(candidates))
-                return AllSolutions(q, meta, False, singular == 1.0, "sampling", None, int(candidates))
+                b, code = out
+                # the answers, their meta rows and the target, packed by the compiled call: one copy
+                packed = b.packed[:(code & _COUNT_MASK) * self._width + _PACKED_TAIL].copy()
+                pool = self._pool
+                if len(pool) < _POOL_SIZE:
+                    pool.append(b)
+                found = AllSolutions.packed(packed, code, self._source)
+                if accept is None:
+                    return found
+                q, meta = _filtered(self.robot, found.q, found._meta, accept)
+                source = self._source
+                branches = None
+                if source.label is not None and code & layout.ALL_CLOSED_FORM:
+                    branches = (source.label, source.geometry, target.copy())
+                return AllSolutions(q, meta, found.complete, found.singular, found.method, branches, found.candidates)
         return _checked(self.robot, target, q0, accept, self._keywords)
 
     def _solve_free(self, target, q0, accept, free):
@@ -437,20 +458,19 @@ class AllSolver:
             give_buffer(robot, buf)
         if out is None:
             return None
-        q, meta, (complete, singular, _, _, _, closed) = self._answers(*out, accept)
-        method = f"free_joint:{name}" + (f":closed_form:{family}" if closed == 1.0 else "")
-        return AllSolutions(q, meta, complete=bool(holds and complete == 1.0), singular=singular == 1.0,
-                            method=method)
-
-    def _answers(self, b, count, accept):
-        """(q (k, n), meta (k, 8), the six flags) read from one call's buffers, which go back to
-        the pool; the accept filter applied."""
-        q, meta = b.q_out[:count].copy(), b.meta[:count].copy()
-        flags = b.flags.tolist()
-        _give(self.robot, b)
+        b, code = out
+        count, n = code & _COUNT_MASK, robot.dof
+        packed = b.packed[:count * self._width].copy()  # q, then the meta rows (finish_at)
+        pool = self._pool
+        if len(pool) < _POOL_SIZE:
+            pool.append(b)
+        q, meta = packed[:count * n].reshape(count, n), packed[count * n:].reshape(count, 8)
         if accept is not None:
-            q, meta = _filtered(self.robot, q, meta, accept)
-        return q, meta, flags
+            q, meta = _filtered(robot, q, meta, accept)
+        closed = (code & layout.ALL_CLOSED_FORM) != 0
+        method = f"free_joint:{name}" + (f":closed_form:{family}" if closed else "")
+        return AllSolutions(q, meta, complete=bool(holds and code & layout.ALL_COMPLETE),
+                            singular=bool(code & layout.ALL_SINGULAR), method=method)
 
     def solve(self, target, q0=None) -> AllSolutions:
         """robot.ik_all(target, q0=q0) with the bound settings (see the class docstring)."""
@@ -469,9 +489,9 @@ class AllSolver:
                 and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
             out = self._run(target, q0, q_out)  # the answers are copied into q_out in the compiled call
             if out is not None:
-                b, count = out
+                b, code = out
                 _give(self.robot, b)
-                return count
+                return code & _COUNT_MASK
         q = self.solve(target, q0).q
         count = q.shape[0]
         w = min(count, q_out.shape[0])
@@ -500,7 +520,7 @@ def _checked(robot, target, q0, accept, keywords):
 def bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes):
     """The AllSolver of these settings: the last one by identity of every value (a control loop
     asks the same each time, and a literal is the same object each call), else the memo's."""
-    last = robot.__dict__.get("_all_last")
+    last = getattr(robot, "_all_last", None)
     if (last is not None and last[0] is attempts and last[1] is distinct_tol and last[2] is turns
             and last[3] is metric and last[4] is options and len(last[5]) == len(changes)):
         same = True

@@ -48,7 +48,8 @@ from ikgen.runtime.angles import TWO_PI
 from ikgen.runtime.codes import CONVERGED, MAX_ITER
 from ikgen.runtime.joint_space import rand, rng_state, wrap_angle
 from ikgen.runtime.layout import ALL_AT_IPARAMS as AT_IPARAMS  # noqa: F401  (the generated all_at reads it)
-from ikgen.runtime.layout import CLOSED_FORM_MAX_ANSWERS, all_summary_size
+from ikgen.runtime.layout import (ALL_CANDIDATES_SHIFT, ALL_CLOSED_FORM, ALL_COMPLETE, ALL_SINGULAR,
+                                  ALL_TARGET_ROOM, CLOSED_FORM_MAX_ANSWERS, all_summary_size)
 
 # an answer whose Jacobian's smallest pivot (full pivoting) is below this times its largest
 # entry is singular: near it, a continuum of configurations meets the target within tol
@@ -562,13 +563,50 @@ def buffers_at(address, ws_size, n, base_rows, rows):
 
 
 @numba.njit(inline="always")
-def copy_rows(dest, q_out, count):
-    """The first answers (up to count, as many as dest holds) into dest (k, n): all_at's copy into
-    the caller's array; a dest of another width (the empty (0, n) default) gets nothing."""
-    if dest.shape[1] == q_out.shape[1]:
-        for k in range(min(max(count, 0), dest.shape[0], q_out.shape[0])):
-            for i in range(q_out.shape[1]):
+def packed_at(address, ws_size, n, base_rows, rows):
+    """The packed result's view of all_at's buffers (after the summary; layout.all_packed_size)."""
+    o = address + 8 * (ws_size + CLOSED_FORM_MAX_ANSWERS * (n + 1) + (base_rows + rows) * (n + 8)
+                       + 8 + 2 * n + max(n * n, 3 * n, 8))  # the summary's size: layout.all_summary_size
+    return floats_at(o, rows * (n + 8) + ALL_TARGET_ROOM)
+
+
+@numba.njit(inline="always")
+def finish_at(dest, q_out, meta, summary, count, target, packed):
+    """all_at's (and all_free_at's) last step and return value. Unless count is negative (q0
+    refused) or more than q_out's rows (the caller retries with room), the k = count answers are
+    packed as the result keeps them (one copy for Python to take): q_out[:k] row by row, then
+    meta[:k], then the target's entries (at most layout.ALL_TARGET_ROOM); the first of them are
+    copied into dest (k, n) too (all_solver.into's array; a dest of another width, the empty (0, n)
+    default, gets nothing). Returns count with the summary's flags and the number of candidates
+    in the bits above it (layout.ALL_COUNT_BITS ...); a negative count as it is."""
+    if count < 0:
+        return count
+    n = q_out.shape[1]
+    if dest.shape[1] == n:
+        for k in range(min(count, dest.shape[0], q_out.shape[0])):
+            for i in range(n):
                 dest[k, i] = q_out[k, i]
+    if count <= q_out.shape[0]:
+        o = 0
+        for k in range(count):
+            for i in range(n):
+                packed[o] = q_out[k, i]
+                o += 1
+        for k in range(count):
+            for j in range(8):
+                packed[o] = meta[k, j]
+                o += 1
+        flat = target.reshape(target.size)
+        for i in range(min(flat.size, ALL_TARGET_ROOM)):
+            packed[o + i] = flat[i]
+    code = count
+    if summary[0] == 1.0:
+        code |= ALL_COMPLETE
+    if summary[1] == 1.0:
+        code |= ALL_SINGULAR
+    if summary[5] == 1.0:
+        code |= ALL_CLOSED_FORM
+    return code | (int(summary[2]) << ALL_CANDIDATES_SHIFT)
 
 
 @numba.njit(inline="always")

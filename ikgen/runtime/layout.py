@@ -32,10 +32,19 @@ def scratch_size(n: int, m: int) -> int:
 # settings, float64: lower (n), upper (n), params (4 + m), params_full (4 + m), aparams (8),
 # metric_w (n); iparams, int64: ip_each (ALL_AT_IPARAMS), ip_full (ALL_AT_IPARAMS); buffers,
 # float64: ws (the module's WORKSPACE_SIZE), raw_q (R, n), raw_exact (R), base (B, n),
-# base_meta (B, 8), q_out (C, n), meta (C, 8), summary (all_summary_size(n)), with
-# R = CLOSED_FORM_MAX_ANSWERS and B, C the call's base_rows and rows (all_solutions_core has
-# what each holds; settings_at and buffers_at there are the compiled views).
+# base_meta (B, 8), q_out (C, n), meta (C, 8), summary (all_summary_size(n)), packed
+# (all_packed_size(n, C)), with R = CLOSED_FORM_MAX_ANSWERS and B, C the call's base_rows and rows
+# (all_solutions_core has what each holds; settings_at and buffers_at there are the compiled views).
 ALL_AT_IPARAMS = 7
+# all_at's return value: the number of answers in the low ALL_COUNT_BITS bits, above them the
+# summary's flags (ALL_COMPLETE, ALL_SINGULAR, ALL_CLOSED_FORM) and the number of candidates
+# (from bit ALL_CANDIDATES_SHIFT); negative: q0 refused (nothing written)
+ALL_COUNT_BITS = 32
+ALL_COMPLETE = 1 << 32
+ALL_SINGULAR = 1 << 33
+ALL_CLOSED_FORM = 1 << 34
+ALL_CANDIDATES_SHIFT = 35
+ALL_TARGET_ROOM = 16  # the packed result's copy of the target: a (4, 4) pose or up to 16 task values
 
 
 def all_summary_size(n: int) -> int:
@@ -48,19 +57,27 @@ def all_settings_size(n: int, m: int) -> int:
     return 2 * n + 2 * (4 + m) + 8 + n
 
 
+def all_packed_size(n: int, rows: int) -> int:
+    """float64 entries of all_at's packed result for up to ``rows`` answers: for k answers, q (k, n)
+    row by row, then meta (k, 8), then the target (ALL_TARGET_ROOM entries)."""
+    return rows * (n + 8) + ALL_TARGET_ROOM
+
+
 def all_buffers_size(ws_size: int, n: int, base_rows: int, rows: int) -> int:
     """float64 entries of all_at's buffers."""
     R = CLOSED_FORM_MAX_ANSWERS
-    return ws_size + R * n + R + base_rows * (n + 8) + rows * (n + 8) + all_summary_size(n)
+    return (ws_size + R * n + R + base_rows * (n + 8) + rows * (n + 8) + all_summary_size(n)
+            + all_packed_size(n, rows))
 
 
 def all_buffer_views(block, ws_size: int, n: int, base_rows: int, rows: int) -> tuple:
-    """(ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary): views of a float64 block of
-    all_buffers_size entries, in all_at's layout (the Python side's names for the same memory)."""
+    """(ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary, packed): views of a float64
+    block of all_buffers_size entries, in all_at's layout (the Python side's names for the same
+    memory)."""
     R = CLOSED_FORM_MAX_ANSWERS
     views, o = [], 0
     for shape in ((ws_size,), (R, n), (R,), (base_rows, n), (base_rows, 8), (rows, n), (rows, 8),
-                  (all_summary_size(n),)):
+                  (all_summary_size(n),), (all_packed_size(n, rows),)):
         size = shape[0] * (shape[1] if len(shape) > 1 else 1)
         views.append(block[o:o + size].reshape(shape))
         o += size

@@ -10,11 +10,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ikgen.runtime import codes
+from ikgen.runtime import codes, layout
 
 STATUS_NAMES = codes.STATUS_NAMES
 _CONVERGED = float(codes.CONVERGED)  # the info vector's status, as the float ik reads it back
 _STATUS_BY_CODE = {float(code): name for code, name in enumerate(codes.STATUS_NAMES)}
+# all_at's return value (layout.py): the count, then the flags
+_COUNT_MASK = (1 << layout.ALL_COUNT_BITS) - 1
+_COMPLETE, _SINGULAR, _CLOSED_FORM = layout.ALL_COMPLETE, layout.ALL_SINGULAR, layout.ALL_CLOSED_FORM
+_CANDIDATES_SHIFT = layout.ALL_CANDIDATES_SHIFT
+_PACKED = object()  # AllSolutions._branches of a packed result not read yet
+_new = object.__new__
 
 
 class IKResult:
@@ -154,40 +160,108 @@ class AllSolutions:
     continuum of answers meets the target there: the ones returned are representatives).
     method: "closed_form:<family>", "sampling" or "free_joint:<name>". branches: (k, 3) int8
     branch signs (shoulder, elbow, wrist; +1 / -1) where the closed form defines them, else None;
-    labels: the same as words per answer (see docs/ik_all.md).
+    labels: the same as words per answer (see docs/ik_all.md). candidates: the number of
+    candidates the method confirmed or polished.
 
     ``len()``, indexing and iteration give IKResult objects (made when asked for): code written
     for a list of IKResult keeps working, and a caller that wants only the arrays pays nothing
-    for them."""
+    for them. A result of the compiled call (``packed``) keeps the one array that call filled and
+    makes q, the per-answer arrays and the flags from it when first read."""
 
-    __slots__ = ("q", "_meta", "complete", "singular", "method", "_branches", "candidates")
+    __slots__ = ("_q", "_m", "_fields", "_branches", "_packed", "_count", "_code", "_source")
 
     def __init__(self, q, meta, complete, singular, method, branches=None, candidates=0):
         """q: (k, n); meta: (k, 8) as ``all_solutions_core`` writes it; branches: None, or
         (label, g, target) for the signs label(g, target, q) (k, 3), made when first read (target:
         the call's own copy, as the caller may reuse its array for the next target)."""
-        self.q = q
-        self._meta = meta
-        self.complete = complete
-        self.singular = singular
-        self.method = method
+        self._q = q
+        self._m = meta
+        self._fields = (complete, singular, method, candidates)
         self._branches = branches
-        self.candidates = candidates
+        self._packed = None
+        self._count = q.shape[0]
+
+    @classmethod
+    def packed(cls, packed, code, source):
+        """The result of one compiled call (all_at): packed (k (n + 8) + 16,) holds q (k, n), meta
+        (k, 8) and the target's 16 entries (all_solutions_core.finish_at), code is the call's return
+        value (the count k and the flags, layout.ALL_COUNT_BITS ...), source the settings' AllSolver
+        (its dof, method name, whether its method is exact, its branch function and geometry)."""
+        self = _new(cls)
+        self._q = self._m = self._fields = None
+        self._branches = _PACKED
+        self._packed = packed
+        self._count = code & _COUNT_MASK
+        self._code = code
+        self._source = source
+        return self
+
+    @property
+    def q(self) -> np.ndarray:
+        q = self._q
+        if q is None:
+            k, n = self._count, self._source.dof
+            q = self._q = self._packed[:k * n].reshape(k, n)
+        return q
+
+    @property
+    def _meta(self) -> np.ndarray:
+        """(k, 8): per answer, what all_solutions_core writes (distance, error, exact, iterations,
+        singular, distinct index, position and orientation error)."""
+        meta = self._m
+        if meta is None:
+            k, n = self._count, self._source.dof
+            meta = self._m = self._packed[k * n:k * (n + 8)].reshape(k, 8)
+        return meta
+
+    def _flags(self) -> tuple:
+        """(complete, singular, method, candidates)."""
+        fields = self._fields
+        if fields is None:
+            code, source = self._code, self._source
+            closed = (code & _CLOSED_FORM) != 0
+            fields = self._fields = (closed and (code & _COMPLETE) != 0 and source.exact,
+                                     (code & _SINGULAR) != 0, source.method if closed else "sampling",
+                                     code >> _CANDIDATES_SHIFT)
+        return fields
+
+    @property
+    def complete(self) -> bool:
+        return self._flags()[0]
+
+    @property
+    def singular(self) -> bool:
+        return self._flags()[1]
+
+    @property
+    def method(self) -> str:
+        return self._flags()[2]
+
+    @property
+    def candidates(self) -> int:
+        return self._flags()[3]
 
     @property
     def branches(self):
         """(k, 3) int8 branch signs (shoulder, elbow, wrist), or None (ikgen.runtime.branches)."""
         branches = self._branches
+        if branches is _PACKED:
+            source = self._source
+            branches = None
+            if source.label is not None and (self._code & _CLOSED_FORM) != 0:
+                o = self._count * (source.dof + 8)
+                branches = (source.label, source.geometry, self._packed[o:o + 16].reshape(4, 4))
+            self._branches = branches
         if type(branches) is tuple:
             label, g, target = branches
             branches = self._branches = label(g, target, self.q)
         return branches
 
     def __len__(self):
-        return self.q.shape[0]
+        return self._count
 
     def __bool__(self):
-        return self.q.shape[0] > 0
+        return self._count > 0
 
     def __getitem__(self, i):
         if isinstance(i, slice):
@@ -196,7 +270,10 @@ class AllSolutions:
         return IKResult(self.q[i], [_CONVERGED, float(row[3]), 0.0, float(row[1]), float(row[6]), float(row[7])])
 
     def __iter__(self):
-        return (self[k] for k in range(len(self)))
+        q, rows = self.q, self._meta.tolist()  # the meta rows as Python floats at once, not per field
+        for k in range(self._count):
+            row = rows[k]
+            yield IKResult(q[k], [_CONVERGED, row[3], 0.0, row[1], row[6], row[7]])
 
     def __repr__(self):
         return (f"AllSolutions({len(self)} answers, complete={self.complete}, singular={self.singular}, "

@@ -34,8 +34,13 @@ def _checked(robot, target, **kw):
 
 
 def _same(a, b):
+    """The same answers, per-answer fields, flags, branch signs and IKResult objects (a packed
+    result of the one-call path makes each from its one array)."""
+    same_branches = (a.branches is None and b.branches is None) or np.array_equal(a.branches, b.branches)
     return (np.array_equal(a.q, b.q) and np.array_equal(a._meta, b._meta) and a.complete == b.complete
-            and a.singular == b.singular and a.method == b.method and a.candidates == b.candidates)
+            and a.singular == b.singular and a.method == b.method and a.candidates == b.candidates
+            and same_branches and len(a) == len(b) and [r._info for r in a] == [r._info for r in b]
+            and all(np.array_equal(r.q, s.q) for r, s in zip(a, b)))
 
 
 # -- the lecture's arm (sampled starts through all_at; the fast subset) ---------------------------

@@ -1,6 +1,7 @@
 """Plan the kernels of a model: one sympy.cse per kernel over all its outputs."""
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import sympy as sp
@@ -28,6 +29,29 @@ def _plan(name, args, doc, outputs):
     return KernelSpec(name=name, args=args, doc=doc,
                       temps=[(str(s), to_code(e)) for s, e in temps],
                       stores=[(t, to_code(e)) for (t, _), e in zip(outputs, reduced)], ops=int(ops))
+
+
+def with_joint_trig(kernel: KernelSpec, joint_types) -> KernelSpec:
+    """``kernel`` as ``<name>_trig(q, trig, ...)``: the cosine and sine of revolute joint i read
+    from trig[n + i] and trig[2 n + i] (n joints; trig: a raw closed-form answer of ik_all, its
+    angles then their cosines and sines) instead of computed from q[i], which is still read for
+    prismatic joints and any other expression of it. Same statements otherwise: the same values to
+    the rounding of the given cosines and sines."""
+    n = len(joint_types)
+
+    def swap(code: str) -> str:
+        for i, kind in enumerate(joint_types):
+            if kind == "revolute":
+                code = re.sub(rf"\bmath\.cos\(q{i}\)", f"trig[{n + i}]", code)
+                code = re.sub(rf"\bmath\.sin\(q{i}\)", f"trig[{2 * n + i}]", code)
+        return code
+
+    return KernelSpec(name=f"{kernel.name}_trig", args=("trig",) + tuple(kernel.args),
+                      doc=f"{kernel.name} with the revolute joints' cosines and sines given (ik_all's "
+                          f"confirmation of a closed form's roots): trig ({3 * n},) = q, cos q, sin q; the "
+                          f"other arguments as for {kernel.name}.",
+                      temps=[(name, swap(code)) for name, code in kernel.temps],
+                      stores=[(target, swap(code)) for target, code in kernel.stores], ops=kernel.ops)
 
 
 def plan_kernels(model):

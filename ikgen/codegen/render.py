@@ -12,7 +12,7 @@ from ikgen.analysis.families import family_doc, family_method
 from ikgen.analysis.free_joint import free_joint_doc, free_joint_geometry, free_joint_table, plain_start_joint
 from ikgen.analysis.start_table import start_table
 from ikgen.codegen.kernel_source import jitted_source
-from ikgen.codegen.kernels import plan_kernels
+from ikgen.codegen.kernels import plan_kernels, with_joint_trig
 from ikgen.generated_format import FORMAT_VERSION, make_file
 from ikgen.runtime import RUNTIME_SHA256
 from ikgen.runtime.angles import TWO_PI
@@ -212,13 +212,14 @@ def _solve_within(target, q0, params, iparams, q_out, ws, hist, lower, upper, co
 
 
 @numba.njit(inline="always")
-def _confirm(target, q, params, iparams, ws):
+def _confirm(target, q, trig, params, iparams, ws):
     """ik_all's check of a closed-form answer q within the limits: one evaluation and residual, as
     the loop's first; returns the error, and when it meets tol ws[0:8] and J are as the loop leaves
-    them then."""
+    them then. trig: the raw answer's row (angles, then the cosines and sines its family wrote, NaN
+    in trig[$dof] where it wrote none)."""
     J = _view2d(ws, _J_AT, $task_dim, $dof)
     F = $value_view
-    fk_jacobian(q, F, J)
+$confirm_evaluation
     err, pos, rot = $residual(F, target, iparams[4], J, ws[_SCRATCH_AT:_SCRATCH_AT + $task_dim],
                               params[4:4 + $task_dim], _view2d(ws, _SCRATCH_AT + $task_dim, 3, 3))
     return _all_solutions.confirmed(ws, params[0], err, pos, rot)
@@ -230,7 +231,7 @@ def _all_shapes_ok(target, q0, lower, upper, continuous, params, params_full, ip
     return (_shapes_ok(target, q0, params, ip_each, q0, ws, hist) and ip_full.shape[0] >= 7
             and params_full.shape[0] == params.shape[0] and aparams.shape[0] >= 8 and metric_w.shape[0] == $dof
             and lower.shape[0] == $dof and upper.shape[0] == $dof and continuous.shape[0] == $dof
-            and raw_q.shape[1] == $dof and raw_exact.shape[0] >= raw_q.shape[0] and base.shape[1] == $dof
+            and raw_q.shape[1] == 3 * $dof and raw_exact.shape[0] >= raw_q.shape[0] and base.shape[1] == $dof
             and base_meta.shape[0] >= base.shape[0] and base_meta.shape[1] == 8 and q_out.shape[1] == $dof
             and meta.shape[0] >= q_out.shape[0] and meta.shape[1] == 8
             and summary.shape[0] >= 8 + 2 * $dof + max($dof * $dof, 3 * $dof, 8))
@@ -305,6 +306,12 @@ def all_at(target, q0, dest, settings_at, iparams_at, continuous_at, buffers_at,
 robot = _robot.Robot(sys.modules[__name__])
 ik = robot.ik
 ''')
+
+
+_CONFIRM_FROM_TRIG = """    if trig[$$dof] == trig[$$dof]:  # the root's own cosines and sines (closed_form_pick.store_angles)
+        fk_jacobian_trig(q, trig, F, J)
+    else:
+        fk_jacobian(q, F, J)"""
 
 
 def _floats(values):
@@ -421,6 +428,10 @@ def render_module(spec, model, source_label: str) -> str:
     fk_kernel = next(k for k in kernels if k.name == "fk")
     table_q, table_f, rot_weight, near = start_table(spec, fk_kernel)
     form, geometry = closed_form(spec, kernels)
+    # ik_all confirms a closed form's raw answers by an FK from their own cosines and sines (those
+    # are most of the kernel's time); an arm without one has no such answers
+    trig_kernels = [with_joint_trig(next(k for k in kernels if k.name == "fk_jacobian"),
+                                    [j.type for j in spec.joints])] if form else []
     free, free_table = _free_joint_parts(spec, kernels)
     if free_table:
         docstring += " Free-joint closed form: " + "; ".join(
@@ -452,7 +463,9 @@ def render_module(spec, model, source_label: str) -> str:
         point_names=repr(tuple(name for name, _ in spec.points)) if spec.form == "fk" else repr(()),
         points_shape=repr(points_shape),
         ops=repr({k.name: k.ops for k in kernels}),
-        kernels="\n\n".join(jitted_source(k) for k in kernels),
+        kernels="\n\n".join(jitted_source(k) for k in kernels + trig_kernels),
+        confirm_evaluation=(_CONFIRM_FROM_TRIG if trig_kernels else "    fk_jacobian(q, F, J)").replace(
+            "$$dof", str(spec.dof)),
         target_doc="(4, 4) T_base_tool" if spec.task == "pose" else f"({spec.task_dim},)",
         value_view="_view2d(ws, _F_AT, 4, 4)" if spec.task == "pose" else "ws[_F_AT:_J_AT]",
         value_size=value_size,

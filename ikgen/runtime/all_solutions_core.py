@@ -34,7 +34,9 @@ Packed arguments:
                         out of reach is least squares and is not confirmed: the set lacks nothing),
                         singular, candidates, distinct answers, answers written (min(count, C)),
                         closed form used]; then scratch
-    raw_q   float64[R, n], raw_exact float64[R]: room for the closed form's raw answers
+    raw_q   float64[R, 3 n], raw_exact float64[R]: room for the closed form's raw answers: per row
+                        the angles, then (where the family's store wrote them; else NaN in the
+                        first) each joint's cosine and sine, which the confirmation's FK reads
 Returns the number of answers (more than C means q_out was too small: call again with room).
 """
 from __future__ import annotations
@@ -413,8 +415,9 @@ def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, para
     """Every answer of target; see the module docstring for the arguments. solve(target, q0, params,
     iparams, q_out, ws, hist, lower, upper, continuous): one solve of the loop within those limits,
     its info vector in ws[0:8], its task value in F and its Jacobian in J, views of ws (the module's
-    solve_into, or the loop inlined with other limits for a locked joint). confirm(target, q, params,
-    iparams, ws) -> error: one FK and Jacobian evaluation at q and the loop's error measure there;
+    solve_into, or the loop inlined with other limits for a locked joint). confirm(target, q, trig, params,
+    iparams, ws) -> error: one FK and Jacobian evaluation at q (from the raw answer's cosines and
+    sines in trig, its row of raw_q, where the family wrote them) and the loop's error measure there;
     below tol, ws[0:8], F and J are as the loop leaves them after confirming q without an
     iteration, and the loop is not called (a closed-form root within the limits is most often exact
     to rounding). arm: (n, m, lower, upper, continuous, revolute, closed_form_geometry, wrist), wrist
@@ -440,6 +443,9 @@ def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, para
     candidates = 0
     missed = False  # the closed form missed an answer ik's own solve found
     singular = False
+    if use_closed_form:
+        for k in range(raw_q.shape[0]):
+            raw_q[k, n] = math.nan  # no cosines yet: a family that does not write them leaves it so
     raw = closed_form_all(closed_form_geometry, target, raw_q, raw_exact) if use_closed_form else 0
     starts = raw if use_closed_form else attempts
     rng = rng_state(ip_each[3])
@@ -471,7 +477,7 @@ def all_solutions(solve, confirm, closed_form_all, arm, target, q0, params, para
                     start[i] = wrap_angle(start[i])
         candidates += 1
         if use_closed_form and k < starts:  # within the limits already (_into_limits)
-            miss = confirm(target, start, p, ip, ws)
+            miss = confirm(target, start, raw_q[k], p, ip, ws)
             if miss < tol:
                 for i in range(n):
                     spare[i] = start[i]
@@ -547,8 +553,8 @@ def buffers_at(address, ws_size, n, base_rows, rows):
     R = CLOSED_FORM_MAX_ANSWERS
     ws = floats_at(address, ws_size)
     o = address + 8 * ws_size
-    raw_q = floats_at(o, (R, n))
-    o += 8 * R * n
+    raw_q = floats_at(o, (R, 3 * n))
+    o += 24 * R * n
     raw_exact = floats_at(o, R)
     o += 8 * R
     base = floats_at(o, (base_rows, n))
@@ -565,7 +571,7 @@ def buffers_at(address, ws_size, n, base_rows, rows):
 @numba.njit(inline="always")
 def packed_at(address, ws_size, n, base_rows, rows):
     """The packed result's view of all_at's buffers (after the summary; layout.all_packed_size)."""
-    o = address + 8 * (ws_size + CLOSED_FORM_MAX_ANSWERS * (n + 1) + (base_rows + rows) * (n + 8)
+    o = address + 8 * (ws_size + CLOSED_FORM_MAX_ANSWERS * (3 * n + 1) + (base_rows + rows) * (n + 8)
                        + 8 + 2 * n + max(n * n, 3 * n, 8))  # the summary's size: layout.all_summary_size
     return floats_at(o, rows * (n + 8) + ALL_TARGET_ROOM)
 

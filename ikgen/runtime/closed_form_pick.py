@@ -101,13 +101,20 @@ def atan2_unit(y, x):
 
 @numba.njit(cache=True)
 def store_angles(out, k, exact, cs, ss, prismatic, qs):
-    """Answer k into out = (q_out (MAX, 6), exact_out (MAX,)): its angles qs (the enumerator's
-    atan2_unit of each (cos, sin), in [-pi, pi])."""
+    """Answer k into out = (q_out (MAX, 6) or (MAX, 18), exact_out (MAX,)): its angles qs (the
+    enumerator's atan2_unit of each (cos, sin), in [-pi, pi]) in q_out[k, :6] and, in a row of 18,
+    the cosines and sines themselves in q_out[k, 6:12] and q_out[k, 12:18] (ik_all's raw answers:
+    their FK is evaluated from them, without sine or cosine; a prismatic joint's entries are cs[i],
+    ss[i] as given)."""
     if k >= CLOSED_FORM_MAX_ANSWERS:
         return
     q_out, exact_out = out
     for i in range(6):
         q_out[k, i] = qs[i]
+    if q_out.shape[1] >= 18:
+        for i in range(6):
+            q_out[k, 6 + i] = cs[i]
+            q_out[k, 12 + i] = ss[i]
     exact_out[k] = float(exact)
 
 
@@ -125,11 +132,15 @@ def reverse_rows(work, count):
 
 @numba.njit(cache=True)
 def reverse_angles(q_out, count):
-    """Joint order 6..1 -> 1..6 in each answer of q_out."""
+    """Joint order 6..1 -> 1..6 in each answer of q_out: the angles, and in a row of 18 whose
+    cosines store_angles wrote (q_out[k, 6] not NaN) the cosines and sines too."""
     for k in range(min(count, CLOSED_FORM_MAX_ANSWERS)):
-        for i in range(3):
-            a, b = q_out[k, i], q_out[k, 5 - i]
-            q_out[k, i], q_out[k, 5 - i] = b, a
+        trig = q_out.shape[1] >= 18 and q_out[k, 6] == q_out[k, 6]
+        for base in (0, 6, 12):
+            if base == 0 or trig:
+                for i in range(3):
+                    a, b = q_out[k, base + i], q_out[k, base + 5 - i]
+                    q_out[k, base + i], q_out[k, base + 5 - i] = b, a
 
 
 @numba.njit(cache=True)

@@ -31,7 +31,7 @@ def scratch_size(n: int, m: int) -> int:
 # ---- a generated module's ``all_at`` (ik_all's call, its arrays by address: Python passes ints) ----
 # settings, float64: lower (n), upper (n), params (4 + m), params_full (4 + m), aparams (8),
 # metric_w (n); iparams, int64: ip_each (ALL_AT_IPARAMS), ip_full (ALL_AT_IPARAMS); buffers,
-# float64: ws (the module's WORKSPACE_SIZE), raw_q (R, n), raw_exact (R), base (B, n),
+# float64: ws (the module's WORKSPACE_SIZE), raw_q (R, 3 n), raw_exact (R), base (B, n),
 # base_meta (B, 8), q_out (C, n), meta (C, 8), summary (all_summary_size(n)), packed
 # (all_packed_size(n, C)), with R = CLOSED_FORM_MAX_ANSWERS and B, C the call's base_rows and rows
 # (all_solutions_core has what each holds; settings_at and buffers_at there are the compiled views).
@@ -66,7 +66,7 @@ def all_packed_size(n: int, rows: int) -> int:
 def all_buffers_size(ws_size: int, n: int, base_rows: int, rows: int) -> int:
     """float64 entries of all_at's buffers."""
     R = CLOSED_FORM_MAX_ANSWERS
-    return (ws_size + R * n + R + base_rows * (n + 8) + rows * (n + 8) + all_summary_size(n)
+    return (ws_size + R * 3 * n + R + base_rows * (n + 8) + rows * (n + 8) + all_summary_size(n)
             + all_packed_size(n, rows))
 
 
@@ -76,7 +76,7 @@ def all_buffer_views(block, ws_size: int, n: int, base_rows: int, rows: int) -> 
     memory)."""
     R = CLOSED_FORM_MAX_ANSWERS
     views, o = [], 0
-    for shape in ((ws_size,), (R, n), (R,), (base_rows, n), (base_rows, 8), (rows, n), (rows, 8),
+    for shape in ((ws_size,), (R, 3 * n), (R,), (base_rows, n), (base_rows, 8), (rows, n), (rows, 8),
                   (all_summary_size(n),), (all_packed_size(n, rows),)):
         size = shape[0] * (shape[1] if len(shape) > 1 else 1)
         views.append(block[o:o + size].reshape(shape))

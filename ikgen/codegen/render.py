@@ -428,11 +428,11 @@ def render_module(spec, model, source_label: str) -> str:
     fk_kernel = next(k for k in kernels if k.name == "fk")
     table_q, table_f, rot_weight, near = start_table(spec, fk_kernel)
     form, geometry = closed_form(spec, kernels)
-    # ik_all confirms a closed form's raw answers by an FK from their own cosines and sines (those
-    # are most of the kernel's time); an arm without one has no such answers
-    trig_kernels = [with_joint_trig(next(k for k in kernels if k.name == "fk_jacobian"),
-                                    [j.type for j in spec.joints])] if form else []
     free, free_table = _free_joint_parts(spec, kernels)
+    # ik_all confirms a closed form's raw answers (the arm's, or a free joint's) by an FK from their
+    # own cosines and sines (those are most of the kernel's time); other arms have no such answers
+    trig_kernels = [with_joint_trig(next(k for k in kernels if k.name == "fk_jacobian"),
+                                    [j.type for j in spec.joints])] if form or free_table else []
     if free_table:
         docstring += " Free-joint closed form: " + "; ".join(
             f"{name} locked -> {kind}" for _, name, kind in free_table) + "."

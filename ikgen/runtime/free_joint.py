@@ -27,7 +27,8 @@ The entry points:
     free_all(g, target, raw_q, raw_exact) -> int
         ik_all's raw answers: g = (FREE_JOINT_GEOMETRY, buf), buf float64[layout.FREE_BUFFER] with
         buf[0] = k, buf[1] = v in, buf[2] = 1.0 out when the family holds at v (else 0.0);
-        raw_q float64[MAX, n] with v at column k
+        raw_q float64[MAX, 3 n]: the angles with v at column k, then the cosines and sines (the
+        family's, cos v and sin v at column k; all_solutions_core's raw_q)
 """
 from __future__ import annotations
 
@@ -277,18 +278,19 @@ def free_all(g, target, raw_q, raw_exact):
     v = buf[1]
     geometry = buf[8:8 + SPHERICAL_SIZE]
     o = 8 + SPHERICAL_SIZE
-    q6 = view2d(buf, o, CLOSED_FORM_MAX_ANSWERS, 6)
-    exact6 = buf[o + 6 * CLOSED_FORM_MAX_ANSWERS:o + 7 * CLOSED_FORM_MAX_ANSWERS]
-    count, holds = _solve_locked(fg, n, k, v, target, geometry, buf[o:o + 6 * CLOSED_FORM_MAX_ANSWERS], q6, exact6)
+    q6 = view2d(buf, o, CLOSED_FORM_MAX_ANSWERS, 18)  # angles, cosines, sines (closed_form_pick.store_angles)
+    exact6 = buf[o + 18 * CLOSED_FORM_MAX_ANSWERS:o + 19 * CLOSED_FORM_MAX_ANSWERS]
+    count, holds = _solve_locked(fg, n, k, v, target, geometry, buf[o:o + 18 * CLOSED_FORM_MAX_ANSWERS], q6, exact6)
     buf[2] = 1.0 if holds else 0.0
     count = min(count, raw_q.shape[0])
+    cv, sv = math.cos(v), math.sin(v)
     for a in range(count):
         j = 0
         for i in range(n):
             if i == k:
-                raw_q[a, i] = v
+                raw_q[a, i], raw_q[a, n + i], raw_q[a, 2 * n + i] = v, cv, sv
             else:
-                raw_q[a, i] = q6[a, j]
+                raw_q[a, i], raw_q[a, n + i], raw_q[a, 2 * n + i] = q6[a, j], q6[a, 6 + j], q6[a, 12 + j]
                 j += 1
         raw_exact[a] = exact6[a]
     return count

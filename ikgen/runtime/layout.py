@@ -90,7 +90,8 @@ FREE_KINDS = ("spherical_two_parallel", "spherical_two_intersecting", "spherical
               "spherical", "spherical_two_parallel_mirrored", "spherical_two_intersecting_mirrored",
               "spherical_two_intersecting_prismatic_mirrored", "spherical_mirrored")
 # a free-joint ik_all call's buffer: k, v, flags (8), the packed geometry, the 6-joint answers and flags
-FREE_BUFFER = 8 + SPHERICAL_SIZE + CLOSED_FORM_MAX_ANSWERS * 6 + CLOSED_FORM_MAX_ANSWERS
+# (the 6-joint answers as rows of 18: angles, cosines, sines)
+FREE_BUFFER = 8 + SPHERICAL_SIZE + CLOSED_FORM_MAX_ANSWERS * 18 + CLOSED_FORM_MAX_ANSWERS
 
 
 def free_geometry_size(n: int) -> int:

@@ -301,8 +301,8 @@ class AllSolver:
     """
 
     __slots__ = ("_accept", "_at_none", "_at_q0", "_base_rows", "_blocks", "_cont_at", "_entry", "_fast",
-                 "_free_fast", "_ip_at", "_keywords", "_no_dest", "_pool", "_q0", "_q_width", "_source",
-                 "_target_strides", "_width", "robot")
+                 "_free_fast", "_ip_at", "_keywords", "_n", "_no_dest", "_pool", "_q0", "_q_width", "_source",
+                 "_tail", "_target_strides", "robot")
 
     def __init__(self, robot, attempts=64, *, metric="max", turns=False, accept=None, distinct_tol=1e-6,
                  options=None, **changes):
@@ -344,7 +344,8 @@ class AllSolver:
         self._q_width = (robot.dof,)
         self._no_dest = np.empty((0, robot.dof))  # all_at's dest when nothing is copied
         self._free_fast = self._fast and hasattr(module, "all_free_at")
-        self._width = robot.dof + 8  # a packed answer: q, then its meta row
+        # the packed result (finish_at) as rows of n: k answers, then 8 k meta entries and the target
+        self._n, self._tail = robot.dof, _PACKED_TAIL + robot.dof - 1
         form = module.CLOSED_FORM
         # an exact family lists every branch; a search family's roots may miss one
         self._source = _Source(robot.dof, f"closed_form:{form}",
@@ -417,7 +418,9 @@ class AllSolver:
             if out is not None:
                 b, code = out
                 # the answers, their meta rows and the target, packed by the compiled call: one copy
-                packed = b.packed[:(code & _COUNT_MASK) * self._width + _PACKED_TAIL].copy()
+                # of the rows of n that hold them (the answers are its first k rows)
+                k = code & _COUNT_MASK
+                packed = b.packed[:k + (8 * k + self._tail) // self._n].copy()
                 pool = self._pool
                 if len(pool) < _POOL_SIZE:
                     pool.append(b)
@@ -460,11 +463,11 @@ class AllSolver:
             return None
         b, code = out
         count, n = code & _COUNT_MASK, robot.dof
-        packed = b.packed[:count * self._width].copy()  # q, then the meta rows (finish_at)
+        packed = b.packed[:count + (8 * count + n - 1) // n].copy()  # q, then the meta rows (finish_at)
         pool = self._pool
         if len(pool) < _POOL_SIZE:
             pool.append(b)
-        q, meta = packed[:count * n].reshape(count, n), packed[count * n:].reshape(count, 8)
+        q, meta = packed[:count], packed.reshape(-1)[count * n:count * (n + 8)].reshape(count, 8)
         if accept is not None:
             q, meta = _filtered(robot, q, meta, accept)
         closed = (code & layout.ALL_CLOSED_FORM) != 0

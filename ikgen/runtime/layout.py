@@ -59,8 +59,10 @@ def all_settings_size(n: int, m: int) -> int:
 
 def all_packed_size(n: int, rows: int) -> int:
     """float64 entries of all_at's packed result for up to ``rows`` answers: for k answers, q (k, n)
-    row by row, then meta (k, 8), then the target (ALL_TARGET_ROOM entries)."""
-    return rows * (n + 8) + ALL_TARGET_ROOM
+    row by row, then meta (k, 8), then the target (ALL_TARGET_ROOM entries); a multiple of n, so
+    that Python reads it as rows of n (the answers are its first k rows)."""
+    size = rows * (n + 8) + ALL_TARGET_ROOM
+    return -(-size // n) * n
 
 
 def all_buffers_size(ws_size: int, n: int, base_rows: int, rows: int) -> int:
@@ -73,11 +75,11 @@ def all_buffers_size(ws_size: int, n: int, base_rows: int, rows: int) -> int:
 def all_buffer_views(block, ws_size: int, n: int, base_rows: int, rows: int) -> tuple:
     """(ws, raw_q, raw_exact, base, base_meta, q_out, meta, summary, packed): views of a float64
     block of all_buffers_size entries, in all_at's layout (the Python side's names for the same
-    memory)."""
+    memory; packed as rows of n)."""
     R = CLOSED_FORM_MAX_ANSWERS
     views, o = [], 0
     for shape in ((ws_size,), (R, 3 * n), (R,), (base_rows, n), (base_rows, 8), (rows, n), (rows, 8),
-                  (all_summary_size(n),), (all_packed_size(n, rows),)):
+                  (all_summary_size(n),), (all_packed_size(n, rows) // n, n)):
         size = shape[0] * (shape[1] if len(shape) > 1 else 1)
         views.append(block[o:o + size].reshape(shape))
         o += size

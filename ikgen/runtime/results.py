@@ -166,15 +166,15 @@ class AllSolutions:
     ``len()``, indexing and iteration give IKResult objects (made when asked for): code written
     for a list of IKResult keeps working, and a caller that wants only the arrays pays nothing
     for them. A result of the compiled call (``packed``) keeps the one array that call filled and
-    makes q, the per-answer arrays and the flags from it when first read."""
+    makes the per-answer arrays and the flags from it when first read (q is a view of it)."""
 
-    __slots__ = ("_q", "_m", "_fields", "_branches", "_packed", "_count", "_code", "_source")
+    __slots__ = ("q", "_m", "_fields", "_branches", "_packed", "_count", "_code", "_source")
 
     def __init__(self, q, meta, complete, singular, method, branches=None, candidates=0):
         """q: (k, n); meta: (k, 8) as ``all_solutions_core`` writes it; branches: None, or
         (label, g, target) for the signs label(g, target, q) (k, 3), made when first read (target:
         the call's own copy, as the caller may reuse its array for the next target)."""
-        self._q = q
+        self.q = q
         self._m = meta
         self._fields = (complete, singular, method, candidates)
         self._branches = branches
@@ -183,26 +183,20 @@ class AllSolutions:
 
     @classmethod
     def packed(cls, packed, code, source):
-        """The result of one compiled call (all_at): packed (k (n + 8) + 16,) holds q (k, n), meta
-        (k, 8) and the target's 16 entries (all_solutions_core.finish_at), code is the call's return
+        """The result of one compiled call (all_at): packed (rows, n) holds q in its first k rows,
+        then meta (k, 8) and the target's 16 entries (all_solutions_core.finish_at, read as rows of n:
+        at least k + (8 k + 16) / n of them), code is the call's return
         value (the count k and the flags, layout.ALL_COUNT_BITS ...), source the settings' AllSolver
         (its dof, method name, whether its method is exact, its branch function and geometry)."""
         self = _new(cls)
-        self._q = self._m = self._fields = None
+        k = self._count = code & _COUNT_MASK
+        self.q = packed[:k]  # a view: the answers are the first k rows
+        self._m = self._fields = None
         self._branches = _PACKED
         self._packed = packed
-        self._count = code & _COUNT_MASK
         self._code = code
         self._source = source
         return self
-
-    @property
-    def q(self) -> np.ndarray:
-        q = self._q
-        if q is None:
-            k, n = self._count, self._source.dof
-            q = self._q = self._packed[:k * n].reshape(k, n)
-        return q
 
     @property
     def _meta(self) -> np.ndarray:
@@ -211,7 +205,7 @@ class AllSolutions:
         meta = self._m
         if meta is None:
             k, n = self._count, self._source.dof
-            meta = self._m = self._packed[k * n:k * (n + 8)].reshape(k, 8)
+            meta = self._m = self._packed.reshape(-1)[k * n:k * (n + 8)].reshape(k, 8)
         return meta
 
     def _flags(self) -> tuple:
@@ -250,7 +244,7 @@ class AllSolutions:
             branches = None
             if source.label is not None and (self._code & _CLOSED_FORM) != 0:
                 o = self._count * (source.dof + 8)
-                branches = (source.label, source.geometry, self._packed[o:o + 16].reshape(4, 4))
+                branches = (source.label, source.geometry, self._packed.reshape(-1)[o:o + 16].reshape(4, 4))
             self._branches = branches
         if type(branches) is tuple:
             label, g, target = branches

@@ -268,17 +268,31 @@ _VECTOR_STRIDES = (8,)
 _UNSET = object()
 _COUNT_MASK = (1 << layout.ALL_COUNT_BITS) - 1  # all_at's return value: the count, then the flags
 _PACKED_TAIL = layout.ALL_TARGET_ROOM
+_FREE_KEEP = (1 << layout.ALL_CANDIDATES_SHIFT) - 1  # a free-joint call's code without its candidates
 
 
 class _Source:
-    """What a packed AllSolutions reads from the settings that made it: dof, the closed form's
-    method name, whether that method is exact (lists every branch), its branch function and
-    geometry (None: none)."""
+    """What a packed AllSolutions reads from the settings that made it: dof, the method's name when
+    the closed form gave the candidates and when it did not (other), whether that closed form is
+    exact (lists every branch), its branch function and geometry (None: none)."""
 
-    __slots__ = ("dof", "method", "exact", "label", "geometry")
+    __slots__ = ("dof", "method", "other", "exact", "label", "geometry")
 
-    def __init__(self, dof, method, exact, label, geometry):
-        self.dof, self.method, self.exact, self.label, self.geometry = dof, method, exact, label, geometry
+    def __init__(self, dof, method, other, exact, label, geometry):
+        self.dof, self.method, self.other, self.exact = dof, method, other, exact
+        self.label, self.geometry = label, geometry
+
+
+def _free_source(robot, name, family):
+    """The _Source of ik_all(free={name: v}) results, made once per robot and joint (no branch
+    labels; every free-joint family is exact, and the call clears the complete flag where the
+    family does not hold at v)."""
+    sources = robot.__dict__.setdefault("_free_sources", {})
+    source = sources.get(name)
+    if source is None:
+        source = sources[name] = _Source(robot.dof, f"free_joint:{name}:closed_form:{family}", f"free_joint:{name}",
+                                         True, None, None)
+    return source
 
 
 class AllSolver:
@@ -348,7 +362,7 @@ class AllSolver:
         self._n, self._tail = robot.dof, _PACKED_TAIL + robot.dof - 1
         form = module.CLOSED_FORM
         # an exact family lists every branch; a search family's roots may miss one
-        self._source = _Source(robot.dof, f"closed_form:{form}",
+        self._source = _Source(robot.dof, f"closed_form:{form}", "sampling",
                                str(getattr(module, "CLOSED_FORM_METHOD", "")).startswith("exact"),
                                BRANCH_FUNCTIONS.get(form), getattr(module, "CLOSED_FORM_GEOMETRY", None))
 
@@ -462,18 +476,18 @@ class AllSolver:
         if out is None:
             return None
         b, code = out
-        count, n = code & _COUNT_MASK, robot.dof
-        packed = b.packed[:count + (8 * count + n - 1) // n].copy()  # q, then the meta rows (finish_at)
+        count = code & _COUNT_MASK
+        packed = b.packed[:count + (8 * count + self._tail) // self._n].copy()  # as _solve's
         pool = self._pool
         if len(pool) < _POOL_SIZE:
             pool.append(b)
-        q, meta = packed[:count], packed.reshape(-1)[count * n:count * (n + 8)].reshape(count, 8)
-        if accept is not None:
-            q, meta = _filtered(robot, q, meta, accept)
-        closed = (code & layout.ALL_CLOSED_FORM) != 0
-        method = f"free_joint:{name}" + (f":closed_form:{family}" if closed else "")
-        return AllSolutions(q, meta, complete=bool(holds and code & layout.ALL_COMPLETE),
-                            singular=bool(code & layout.ALL_SINGULAR), method=method)
+        # complete only where the family holds at v; no candidate count (as the checked path)
+        code &= _FREE_KEEP if holds else _FREE_KEEP & ~layout.ALL_COMPLETE
+        found = AllSolutions.packed(packed, code, _free_source(robot, name, family))
+        if accept is None:
+            return found
+        q, meta = _filtered(robot, found.q, found._meta, accept)
+        return AllSolutions(q, meta, complete=found.complete, singular=found.singular, method=found.method)
 
     def solve(self, target, q0=None) -> AllSolutions:
         """robot.ik_all(target, q0=q0) with the bound settings (see the class docstring)."""

@@ -185,9 +185,10 @@ class AllSolutions:
     def packed(cls, packed, code, source):
         """The result of one compiled call (all_at): packed (rows, n) holds q in its first k rows,
         then meta (k, 8) and the target's 16 entries (all_solutions_core.finish_at, read as rows of n:
-        at least k + (8 k + 16) / n of them), code is the call's return
-        value (the count k and the flags, layout.ALL_COUNT_BITS ...), source the settings' AllSolver
-        (its dof, method name, whether its method is exact, its branch function and geometry)."""
+        at least k + (8 k + 16) / n of them), code is the call's return value (the count k and the
+        flags, layout.ALL_COUNT_BITS ...), source what the settings know of their method
+        (all_solutions._Source: the dof, the method's name with and without the closed form,
+        whether it is exact, the branch function and geometry)."""
         self = _new(cls)
         k = self._count = code & _COUNT_MASK
         self.q = packed[:k]  # a view: the answers are the first k rows
@@ -215,7 +216,7 @@ class AllSolutions:
             code, source = self._code, self._source
             closed = (code & _CLOSED_FORM) != 0
             fields = self._fields = (closed and (code & _COMPLETE) != 0 and source.exact,
-                                     (code & _SINGULAR) != 0, source.method if closed else "sampling",
+                                     (code & _SINGULAR) != 0, source.method if closed else source.other,
                                      code >> _CANDIDATES_SHIFT)
         return fields
 

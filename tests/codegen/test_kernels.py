@@ -90,3 +90,43 @@ def test_jitted_kernels_equal_their_python_source(path, rng):
     module.jacobian(q, Ja)
     module.jacobian.py_func(q, Jb)
     assert np.allclose(Ja, Jb, atol=1e-14)
+
+
+# -- fk_jacobian_trig: the kernel with the roots' own cosines and sines -------------------------
+
+def test_with_joint_trig_reads_each_revolute_joints_cosine_and_sine_and_nothing_else():
+    """Only cos(q_i) / sin(q_i) of a revolute joint become trig reads; a prismatic joint, a sum of
+    joints and q10 against q1 stay as they were."""
+    from ikgen.codegen.kernels import KernelSpec, with_joint_trig
+
+    kernel = KernelSpec(name="fk_jacobian", args=("T_out", "J_out"), doc="d",
+                        temps=[("_x0", "math.cos(q0)"), ("_x1", "math.sin(q1)*q2"), ("_x2", "math.cos(q2)"),
+                               ("_x3", "math.sin(q0 + q1)"), ("_x4", "math.cos(q10)")],
+                        stores=[("T_out[0, 0]", "math.sin(q0)*_x0")], ops=1)
+    types = ["revolute", "revolute", "prismatic"] + ["revolute"] * 8
+    trig = with_joint_trig(kernel, types)
+    n = len(types)
+    assert trig.name == "fk_jacobian_trig" and trig.args == ("trig", "T_out", "J_out")
+    assert trig.temps == [("_x0", f"trig[{n}]"), ("_x1", f"trig[{2 * n + 1}]*q2"), ("_x2", "math.cos(q2)"),
+                          ("_x3", "math.sin(q0 + q1)"), ("_x4", f"trig[{n + 10}]")]
+    assert trig.stores == [("T_out[0, 0]", f"trig[{2 * n}]*_x0")]
+
+
+@pytest.mark.parametrize("name", ["ur5_urdf", "puma560", "stanford", "panda"])
+def test_fk_jacobian_trig_is_fk_jacobian_from_the_given_cosines(name):
+    """The generated fk_jacobian_trig, given q with its cosines and sines, equals fk_jacobian at q
+    to rounding (the UR family, a spherical wrist, a prismatic joint, a free-joint arm); modules
+    without a closed form have none."""
+    module = import_generated(os.path.join(GENERATED, f"{name}.py"))
+    rng = np.random.default_rng(5)
+    n = module.DOF
+    T1, T2, J1, J2 = np.empty((4, 4)), np.empty((4, 4)), np.empty((6, n)), np.empty((6, n))
+    for _ in range(50):
+        q = _random_q(module.robot, rng)
+        revolute = np.array([t == "revolute" for t in module.JOINT_TYPES])
+        trig = np.concatenate([q, np.where(revolute, np.cos(q), np.nan), np.where(revolute, np.sin(q), np.nan)])
+        module.fk_jacobian(q, T1, J1)
+        module.fk_jacobian_trig(q, trig, T2, J2)
+        assert np.allclose(T1, T2, rtol=0, atol=1e-14) and np.allclose(J1, J2, rtol=0, atol=1e-14)
+    planar = import_generated(os.path.join(GENERATED, "planar2r.py"))
+    assert not hasattr(planar, "fk_jacobian_trig")

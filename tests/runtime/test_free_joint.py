@@ -246,6 +246,12 @@ def test_the_compiled_free_joint_call_equals_the_checked_path(name, joint, kind)
         assert np.array_equal(fast.q, checked.q) and np.array_equal(fast._meta, checked._meta)
         assert (fast.complete, fast.singular, fast.method) == (checked.complete, checked.singular, checked.method)
         assert fast.method == f"free_joint:{joint}:closed_form:{kind}" and len(fast) >= 1
+        # each raw answer carries its cosines and sines (the locked joint's too), and the FK from
+        # them confirmed every answer without an iteration
+        raw, n = robot._all_buffers[-1].raw_q, robot.dof
+        assert np.allclose(np.cos(raw[:len(fast), :n]), raw[:len(fast), n:2 * n], rtol=0, atol=1e-12)
+        assert np.allclose(np.sin(raw[:len(fast), :n]), raw[:len(fast), 2 * n:], rtol=0, atol=1e-12)
+        assert np.all(fast.iterations == 0)
         if t < 5:
             other = robot.ik_all(T.tolist(), q0=q0, free={joint: np.float64(v)})
             assert np.array_equal(other.q, fast.q)

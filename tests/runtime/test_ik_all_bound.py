@@ -243,3 +243,24 @@ def test_position_only_target_takes_the_checked_path(ur5):
     solver = ur5.all_solver()
     s = solver(T[:3, 3])
     assert _same(s, _checked(ur5, T[:3, 3])) and s.method == "sampling"
+
+
+@pytest.mark.slow
+def test_the_raw_answers_carry_their_own_cosines_and_sines(ur5, puma):
+    """After a call, each raw closed-form answer's row holds its angles and, from the family, their
+    cosines and sines (what the confirmation's FK reads): equal to cos and sin of the angles; the
+    answers are confirmed by that first FK (0 iterations) and meet the target by an independent DH
+    product."""
+    rng = np.random.default_rng(8)
+    for robot, fk in ((ur5, ur5_fk), (puma, puma_fk)):
+        solver = robot.all_solver()
+        for _ in range(40):
+            T = fk(robot.random_q(rng))
+            found = solver(T)
+            raw = robot._all_buffers[-1].raw_q
+            n = robot.dof
+            rows = raw[:found.candidates]
+            assert rows.shape[1] == 3 * n and not np.isnan(rows[:, n]).any()
+            assert np.allclose(np.cos(rows[:, :n]), rows[:, n:2 * n], rtol=0, atol=1e-12)
+            assert np.allclose(np.sin(rows[:, :n]), rows[:, 2 * n:], rtol=0, atol=1e-12)
+            assert np.all(found.iterations == 0) and all(pose_error(fk(a), T) < 1e-10 for a in found.q)

@@ -430,15 +430,8 @@ class AllSolver:
                 and (q0 is None or (type(q0) is _ndarray and q0.dtype is _F64 and q0.strides == _VECTOR_STRIDES))):
             out = self._run(target, q0)
             if out is not None:
-                b, code = out
-                # the answers, their meta rows and the target, packed by the compiled call: one copy
-                # of the rows of n that hold them (the answers are its first k rows)
-                k = code & _COUNT_MASK
-                packed = b.packed[:k + (8 * k + self._tail) // self._n].copy()
-                pool = self._pool
-                if len(pool) < _POOL_SIZE:
-                    pool.append(b)
-                found = AllSolutions.packed(packed, code, self._source)
+                code = out[1]
+                found = AllSolutions.packed(self._packed_copy(*out), code, self._source)
                 if accept is None:
                     return found
                 q, meta = _filtered(self.robot, found.q, found._meta, accept)
@@ -475,12 +468,7 @@ class AllSolver:
             give_buffer(robot, buf)
         if out is None:
             return None
-        b, code = out
-        count = code & _COUNT_MASK
-        packed = b.packed[:count + (8 * count + self._tail) // self._n].copy()  # as _solve's
-        pool = self._pool
-        if len(pool) < _POOL_SIZE:
-            pool.append(b)
+        packed, code = self._packed_copy(*out), out[1]
         # complete only where the family holds at v; no candidate count (as the checked path)
         code &= _FREE_KEEP if holds else _FREE_KEEP & ~layout.ALL_COMPLETE
         found = AllSolutions.packed(packed, code, _free_source(robot, name, family))
@@ -488,6 +476,17 @@ class AllSolver:
             return found
         q, meta = _filtered(robot, found.q, found._meta, accept)
         return AllSolutions(q, meta, complete=found.complete, singular=found.singular, method=found.method)
+
+    def _packed_copy(self, b, code):
+        """The rows of n of b's packed result that hold one call's answers, meta rows and target
+        (all_solutions_core.finish_at; the answers are the first k rows), copied; b goes back to
+        the pool."""
+        k = code & _COUNT_MASK
+        packed = b.packed[:k + (8 * k + self._tail) // self._n].copy()
+        pool = self._pool
+        if len(pool) < _POOL_SIZE:
+            pool.append(b)
+        return packed
 
     def solve(self, target, q0=None) -> AllSolutions:
         """robot.ik_all(target, q0=q0) with the bound settings (see the class docstring)."""

@@ -112,7 +112,8 @@ def test_with_joint_trig_reads_each_revolute_joints_cosine_and_sine_and_nothing_
     assert trig.stores == [("T_out[0, 0]", f"trig[{2 * n}]*_x0")]
 
 
-@pytest.mark.parametrize("name", ["ur5_urdf", "puma560", "stanford", "panda"])
+@pytest.mark.parametrize("name", ["ur5_urdf"] + [pytest.param(name, marks=pytest.mark.slow)
+                                                 for name in ("puma560", "stanford", "panda")])
 def test_fk_jacobian_trig_is_fk_jacobian_from_the_given_cosines(name):
     """The generated fk_jacobian_trig, given q with its cosines and sines, equals fk_jacobian at q
     to rounding (the UR family, a spherical wrist, a prismatic joint, a free-joint arm); modules

@@ -186,6 +186,7 @@ def test_a_masked_target_and_hard_poses_still_solve(rng):
     assert 1.9 < result.position_error < 2.5
 
 
+@pytest.mark.slow  # compiles the UR family's seed and complete set (~17 s from a cold cache)
 @pytest.mark.parametrize("q5", [0.0, 1e-12, 1e-9, -1e-9, 1e-7, 1e-4, 0.02, 0.05, math.pi, math.pi - 1e-9])
 def test_the_closed_form_is_exact_at_and_near_the_wrist_singularity(q5):
     """q5 = 0 or pi lines axis 6 up with axes 2-4: q6 and q2 + q3 + q4 then share one turn, and

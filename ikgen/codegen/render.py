@@ -308,12 +308,6 @@ ik = robot.ik
 ''')
 
 
-_CONFIRM_FROM_TRIG = """    if trig[$$dof] == trig[$$dof]:  # the root's own cosines and sines (closed_form_pick.store_angles)
-        fk_jacobian_trig(q, trig, F, J)
-    else:
-        fk_jacobian(q, F, J)"""
-
-
 def _floats(values):
     return "[" + ", ".join(repr(float(v)) for v in values) + "]"
 
@@ -464,8 +458,9 @@ def render_module(spec, model, source_label: str) -> str:
         points_shape=repr(points_shape),
         ops=repr({k.name: k.ops for k in kernels}),
         kernels="\n\n".join(jitted_source(k) for k in kernels + trig_kernels),
-        confirm_evaluation=(_CONFIRM_FROM_TRIG if trig_kernels else "    fk_jacobian(q, F, J)").replace(
-            "$$dof", str(spec.dof)),
+        confirm_evaluation=(f"    if trig[{spec.dof}] == trig[{spec.dof}]:  # the root's own cosines and sines "
+                            "(closed_form_pick.store_angles)\n        fk_jacobian_trig(q, trig, F, J)\n"
+                            "    else:\n        fk_jacobian(q, F, J)" if trig_kernels else "    fk_jacobian(q, F, J)"),
         target_doc="(4, 4) T_base_tool" if spec.task == "pose" else f"({spec.task_dim},)",
         value_view="_view2d(ws, _F_AT, 4, 4)" if spec.task == "pose" else "ws[_F_AT:_J_AT]",
         value_size=value_size,

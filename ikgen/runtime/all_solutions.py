@@ -536,7 +536,7 @@ def _checked(robot, target, q0, accept, keywords):
 def bound_solver(robot, attempts, distinct_tol, turns, metric, options, changes):
     """The AllSolver of these settings: the last one by identity of every value (a control loop
     asks the same each time, and a literal is the same object each call), else the memo's."""
-    last = getattr(robot, "_all_last", None)
+    last = robot.__dict__.get("_all_last")
     if (last is not None and last[0] is attempts and last[1] is distinct_tol and last[2] is turns
             and last[3] is metric and last[4] is options and len(last[5]) == len(changes)):
         same = True

@@ -273,7 +273,7 @@ def free_joint_seed(g, target, q0, locked, lower, upper, continuous, q, work):
 def free_all(g, target, raw_q, raw_exact):
     """ik_all's raw answers of the locked chain (module docstring): v at column k; the count."""
     fg, buf = g
-    n = raw_q.shape[1] // 3  # the angles, then room for cosines and sines (not written here)
+    n = raw_q.shape[1] // 3  # the angles, then the cosines, then the sines
     k = int(buf[0])
     v = buf[1]
     geometry = buf[8:8 + SPHERICAL_SIZE]

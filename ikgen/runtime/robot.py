@@ -121,8 +121,6 @@ class Robot(Kinematics):
         # (options, locked joint names, other keywords) -> (Solver, offset, joint indices): ik's lock
         # whose values change call by call (_ik_relocked)
         self._relock = {}
-        # ik_all's last settings and their AllSolver (all_solutions.bound_solver), read as a whole
-        self._all_last = None
 
     def __repr__(self):
         return f"<ikgen.Robot {self.name!r}: {self.dof} joints, task {self.task} {self.task_names}>"
@@ -449,12 +447,7 @@ class Robot(Kinematics):
         options, tol, weights, frame, seed and max_iter apply. For a control loop,
         :meth:`all_solver` binds the settings once."""
         if free_samples is None:  # the bound settings' compiled call (all_at; all_free_at for one free joint)
-            last = self._all_last  # the same settings as the last call, by identity (a control loop)
-            if (last is not None and last[4] is options and last[0] is attempts and last[3] is metric
-                    and last[2] is turns and last[1] is distinct_tol and not changes and not last[5]):
-                solver = last[6]
-            else:
-                solver = _all_solutions.bound_solver(self, attempts, distinct_tol, turns, metric, options, changes)
+            solver = _all_solutions.bound_solver(self, attempts, distinct_tol, turns, metric, options, changes)
             if free is None:
                 return solver._solve(target, q0, accept)
             found = solver._solve_free(target, q0, accept, free)
